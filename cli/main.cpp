@@ -1,0 +1,121 @@
+// The `ihi` command-line tool. Uses the public C++ API only.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "ihi/ihi.hpp"
+
+namespace {
+
+int exit_code(const ihi::error& e) { return e.code() == ihi::errc::invalid_input ? 2 : 1; }
+
+// A progress line on stderr when it is a terminal, shown once the run has taken a second.
+ihi::progress_fn make_progress(bool quiet) {
+    if (quiet || !::isatty(STDERR_FILENO)) return {};
+    auto start = std::chrono::steady_clock::now();
+    return [start](double frac) {
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (el < 1.0 && frac < 1.0) return;
+        const double eta = frac > 0 ? el * (1.0 - frac) / frac : 0.0;
+        std::fprintf(stderr, "\r  %5.1f%%  elapsed %6.1f s  remaining %6.1f s", 100.0 * frac, el, eta);
+        if (frac >= 1.0) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    };
+}
+
+void print_result(const ihi::scenario& s, const ihi::run_result& r) {
+    fmt::print("scenario   {}  ({} at {:.3g} m/s, {:g} s, dt {:g} s)\n", s.name, s.manoeuvre->type(), s.manoeuvre->nominal_speed(),
+               s.duration, s.model.dt);
+    fmt::print("window     {:g} s .. {:g} s (mean over the steady window)\n", r.steady_from, r.duration);
+    fmt::print("{:<10} {:>12} {:>12} {:>12}\n", "module", "X [N]", "Y [N]", "N [N m]");
+    auto row = [](const char* name, const ihi::force_stats& f) {
+        fmt::print("{:<10} {:>12.4g} {:>12.4g} {:>12.4g}\n", name, f.X.mean, f.Y.mean, f.N.mean);
+    };
+    row("breaking", r.breaking);
+    row("clearing", r.clearing);
+    row("buoyancy", r.buoyancy);
+    row("total", r.total);
+    if (r.channel_width_mean > 0)
+        fmt::print("channel    width {:.4g} m (min {:.4g}, max {:.4g})\n", r.channel_width_mean, r.channel_width_min, r.channel_width_max);
+    fmt::print("speed      {} steps in {:.3g} s wall: {:.3g} us/step, real-time factor {:.3g}\n", r.steps, r.wall_time,
+               1e6 * r.wall_time_per_step, r.real_time_factor);
+    const std::string type = s.manoeuvre->type();
+    if (type == "straight") {
+        const auto m = ihi::make_model(s.model);
+        const auto l = ihi::lindqvist_resistance(*m, s.manoeuvre->nominal_speed());
+        fmt::print("lindqvist  R = {:.4g} N (crushing {:.3g}, bending {:.3g}, submersion {:.3g}; phi {:.1f} deg, alpha {:.1f} deg)\n",
+                   l.total, l.crushing, l.bending, l.submersion, ihi::units::rad_to_deg(l.stem_angle),
+                   ihi::units::rad_to_deg(l.entrance_angle));
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"ihi: ship manoeuvring in level ice (the IHI model)"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string(ihi::library_version()));
+
+    auto* run = app.add_subcommand("run", "run a scenario and write its output directory");
+    std::string scenario_path, out_dir;
+    bool quiet = false;
+    run->add_option("scenario", scenario_path, "scenario file (TOML)")->required();
+    run->add_option("-o,--output", out_dir, "output directory (written complete or not at all)")->required();
+    run->add_flag("-q,--quiet", quiet, "no progress line and no table");
+
+    auto* hull = app.add_subcommand("hull", "hull files: generate, check");
+    hull->require_subcommand(1);
+    auto* gen = hull->add_subcommand("generate", "generate a hull file from a parametric description");
+    std::string params_path, hull_out;
+    double scale_ratio = 0.0;
+    gen->add_option("params", params_path, "hull parameter file (TOML, full scale)")->required();
+    gen->add_option("-o,--output", hull_out, "hull file to write")->required();
+    gen->add_option("--scale-ratio", scale_ratio, "geometric scale ratio lambda (full/model), overrides the file");
+    auto* check = hull->add_subcommand("check", "load and validate a hull file, print its particulars");
+    std::string check_path;
+    check->add_option("hull", check_path, "hull file")->required();
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*run) {
+            const ihi::scenario s = ihi::load_scenario(scenario_path);
+            const ihi::run_result r = ihi::run_scenario_to_directory(s, out_dir, make_progress(quiet));
+            if (!quiet) {
+                print_result(s, r);
+                fmt::print("output     {}\n", out_dir);
+            }
+        } else if (*gen) {
+            ihi::hull_params p = ihi::load_hull_params(params_path);
+            if (scale_ratio != 0.0) {
+                if (!(scale_ratio >= 1.0 && scale_ratio <= 1000.0)) {
+                    fmt::print(stderr, "ihi: --scale-ratio: {:g} is out of range (allowed: [1, 1000])\n", scale_ratio);
+                    return 2;
+                }
+                p.scale = 1.0 / scale_ratio;
+            }
+            const ihi::hull_def h = ihi::generate_hull(p);
+            const std::string header = fmt::format(
+                "Generated by `ihi hull generate {}{}` (ihi {}). Do not edit by hand: edit the parameters\n"
+                "and regenerate. Frame: body axes, origin at the centre of mass, x forward, y starboard, metres.",
+                params_path, scale_ratio != 0.0 ? fmt::format(" --scale-ratio {:g}", scale_ratio) : "", ihi::library_version());
+            ihi::save_hull(h, hull_out, header);
+            fmt::print("wrote {} ({} nodes per side, L {:.4g} m, B {:.4g} m, T {:.4g} m, mass {:.4g} kg)\n", hull_out,
+                       h.starboard.size(), h.length, h.beam, h.draught, h.mass);
+        } else if (*check) {
+            const ihi::hull_def h = ihi::load_hull(check_path);
+            fmt::print("{}: {} nodes per side, L {:.4g} m, B {:.4g} m, T {:.4g} m, mass {:.4g} kg, Iz {:.4g} kg m^2: ok\n", h.name,
+                       h.starboard.size(), h.length, h.beam, h.draught, h.mass, h.yaw_inertia);
+        }
+    } catch (const ihi::error& e) {
+        fmt::print(stderr, "ihi: {}\n", e.what());
+        return exit_code(e);
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "ihi: internal error: {}\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,46 @@
+find_package(CGAL 5.5 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+configure_file(include/ihi/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/ihi/version.hpp @ONLY)
+
+# CGAL is confined to one translation unit (src/geometry/channel.cpp); it is compiled as its own
+# object library so that edits elsewhere never recompile it.
+add_library(ihi_geometry OBJECT src/geometry/channel.cpp)
+target_include_directories(ihi_geometry PRIVATE src include ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_link_libraries(ihi_geometry PRIVATE CGAL::CGAL)
+target_compile_definitions(ihi_geometry PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+ihi_enable_warnings(ihi_geometry)
+
+add_library(ihi STATIC
+  $<TARGET_OBJECTS:ihi_geometry>
+  src/error.cpp
+  src/hull.cpp
+  src/hull_generator.cpp
+  src/ice.cpp
+  src/model.cpp
+  src/simulation.cpp
+  src/statistics.cpp
+  src/geometry/contact.cpp
+  src/forces/ice_mechanics.cpp
+  src/forces/breaking.cpp
+  src/forces/clearing.cpp
+  src/forces/buoyancy.cpp
+  src/forces/lindqvist.cpp
+  src/motion/prescribed.cpp
+  src/io/toml_reader.cpp
+  src/io/scenario.cpp
+  src/io/hull_io.cpp
+  src/io/run_output.cpp
+)
+add_library(ihi::ihi ALIAS ihi)
+target_include_directories(ihi
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  PRIVATE src)
+target_link_libraries(ihi PRIVATE CGAL::CGAL tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+                              fmt::fmt Threads::Threads)
+target_compile_features(ihi PUBLIC cxx_std_17)
+ihi_enable_warnings(ihi)

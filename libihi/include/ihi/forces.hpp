@@ -1,0 +1,52 @@
+#pragma once
+/// @file forces.hpp  Generalized forces and the per-module breakdown.
+
+namespace ihi {
+
+/// Planar force on the hull in body axes about the centre of mass: surge X [N] (resistance is
+/// negative), sway Y [N] (to starboard), yaw moment N [N m] (bow to starboard positive).
+struct generalized_force {
+    double X = 0.0;
+    double Y = 0.0;
+    double N = 0.0;
+
+    generalized_force& operator+=(const generalized_force& o) noexcept {
+        X += o.X;
+        Y += o.Y;
+        N += o.N;
+        return *this;
+    }
+};
+
+inline generalized_force operator+(generalized_force a, const generalized_force& b) noexcept {
+    return a += b;
+}
+
+/// Ice loads split by module (physics.md §6, eqs 3-21..3-23); total = breaking + clearing + buoyancy.
+struct force_breakdown {
+    generalized_force breaking;
+    generalized_force clearing;
+    generalized_force buoyancy;
+    generalized_force total;
+};
+
+/// Failure mode that governs a waterline segment (physics.md §3.7).
+enum class failure_mode : unsigned char { none = 0, crushing = 1, bending = 2, shear = 3 };
+
+/// Name of a failure mode: "none", "crushing", "bending", "shear".
+const char* to_string(failure_mode mode) noexcept;
+
+/// Loads and contact state of one waterline segment in one step.
+struct segment_load {
+    double contact_length = 0.0;  ///< part of the segment in intact ice [m]
+    double penetration = 0.0;     ///< mean horizontal penetration into intact ice [m]
+    double contact_area = 0.0;    ///< crushing (contact) area on the hull face, physics.md §2.3a [m^2]
+    double normal_speed = 0.0;    ///< hull normal velocity into the ice at the contact [m/s]
+    failure_mode mode = failure_mode::none;  ///< governing failure mode (none if no breaking)
+    double breaking_normal_force = 0.0;      ///< F_n of breaking, normal to the hull face [N]
+    generalized_force breaking;   ///< this segment's share of the breaking load
+    generalized_force clearing;   ///< ... of the clearing load
+    generalized_force buoyancy;   ///< ... of the buoyancy load (the strip panel below it)
+};
+
+}  // namespace ihi

@@ -1,0 +1,77 @@
+#pragma once
+/// @file hull.hpp  Hull definition: waterline nodes with hull angles, main particulars, mass.
+#include <string>
+#include <vector>
+
+#include "ihi/geometry.hpp"
+
+namespace ihi {
+
+/// One waterline node in the body frame (origin at the centre of mass, x forward, y starboard).
+struct hull_node {
+    double x = 0.0;    ///< longitudinal position [m]
+    double y = 0.0;    ///< transverse position, starboard positive [m]
+    double psi = 0.0;  ///< normal frame ("flare") angle of the hull surface at the waterline,
+                       ///< measured from the horizontal; pi/2 is a vertical side [rad]
+};
+
+/// A hull as loaded from a hull file (hulls/README.md) or built in code.
+struct hull_def {
+    std::string name;        ///< short identifier
+    std::string provenance;  ///< where the geometry comes from (free text)
+    double scale = 1.0;      ///< geometric scale relative to the full-scale ship (1/21.8 for a model) [-]
+    double length = 0.0;     ///< waterline length [m]
+    double beam = 0.0;       ///< waterline beam [m]
+    double draught = 0.0;    ///< draught at the waterline given [m]
+    double mass = 0.0;       ///< displacement mass [kg]
+    double yaw_inertia = 0.0;  ///< moment of inertia about the vertical axis through the CoM [kg m^2]
+    /// Starboard waterline, ordered from the stem (on the centreline) to the stern (on the
+    /// centreline), in the body frame. Required.
+    std::vector<hull_node> starboard;
+    /// Port waterline from the stem to the stern; empty = mirror of the starboard side.
+    std::vector<hull_node> port;
+};
+
+/// Loads and validates a hull file (TOML). Throws ihi::error{errc::invalid_input} naming the
+/// file, line, column and key for any bad or unknown field.
+hull_def load_hull(const std::string& path);
+
+/// Checks a hull definition built in code; throws ihi::error{errc::invalid_input}.
+/// `where` prefixes messages (a file name or "hull").
+void validate_hull(const hull_def& hull, const std::string& where = "hull");
+
+/// Writes a hull definition as a hull file (the format load_hull reads).
+void save_hull(const hull_def& hull, const std::string& path, const std::string& header_comment = "");
+
+/// Parameters of the parametric icebreaker hull generator (hulls/README.md explains each one).
+/// Lengths [m], angles [rad], mass [kg]. All are given at full scale; `scale` shrinks the result.
+struct hull_params {
+    std::string name = "hull";
+    std::string provenance;
+    double scale = 1.0;                ///< geometric scale of the generated hull (model / full) [-]
+    double length = 0.0;               ///< waterline length, stem to transom [m]
+    double beam = 0.0;                 ///< waterline beam [m]
+    double draught = 0.0;              ///< draught [m]
+    double displacement_mass = 0.0;    ///< displacement mass at full scale [kg]
+    double bow_length = 0.0;           ///< stem to start of the parallel midbody [m]
+    double midbody_length = 0.0;       ///< length of the parallel midbody [m]
+    double transom_half_beam = 0.0;    ///< half-breadth of the transom at the waterline [m]
+    double entrance_angle = 0.0;       ///< waterline half-angle at the stem, alpha [rad]
+    double stem_angle = 0.0;           ///< stem (buttock) angle from the horizontal, phi [rad]
+    double midbody_flare = 0.0;        ///< frame angle from the vertical at the midbody, beta [rad]
+    double run_angle = 0.0;            ///< waterline angle at the transom corner [rad]
+    double stern_flare = 0.0;          ///< frame angle from the vertical at the transom corner [rad]
+    double transom_rake = 0.0;         ///< transom slope from the horizontal [rad]
+    double lcg_from_midship = 0.0;     ///< centre of mass forward of mid-length [m]
+    double gyration_radius_rel = 0.25; ///< yaw radius of gyration / length [-]
+    double density_ratio = 1.0;        ///< water density at scale / at full scale, for the mass [-]
+    int nodes_per_side = 161;          ///< waterline nodes per side in the generated file
+};
+
+/// Loads hull-generator parameters (TOML, keys with units: `length_m`, `stem_angle_deg`, ...).
+hull_params load_hull_params(const std::string& path);
+
+/// Generates a hull from the parametric description (deterministic).
+hull_def generate_hull(const hull_params& params);
+
+}  // namespace ihi

@@ -1,0 +1,15 @@
+#pragma once
+/// @file ihi.hpp  Umbrella header of the ihi C++ API.
+#include "ihi/error.hpp"
+#include "ihi/forces.hpp"
+#include "ihi/geometry.hpp"
+#include "ihi/hull.hpp"
+#include "ihi/ice.hpp"
+#include "ihi/lindqvist.hpp"
+#include "ihi/model.hpp"
+#include "ihi/motion.hpp"
+#include "ihi/run.hpp"
+#include "ihi/scenario.hpp"
+#include "ihi/simulation.hpp"
+#include "ihi/units.hpp"
+#include "ihi/version.hpp"

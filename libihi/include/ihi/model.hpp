@@ -1,0 +1,154 @@
+#pragma once
+/// @file model.hpp  model_def (what the user chooses) -> model (validated, immutable, shareable).
+///
+/// Every place where physics.md offers a choice or a guess is a named option here, with the
+/// default stated; README.md lists them with their provenance.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ihi/geometry.hpp"
+#include "ihi/hull.hpp"
+#include "ihi/ice.hpp"
+
+namespace ihi {
+
+/// Flexural breaking load per unit contact length (physics.md §3.3, §3.9).
+enum class breaking_formula {
+    croasdale_line_load,  ///< default: F2, Croasdale 2-D beam line load V_b (mean-load variant)
+    kashtelyan_cusp,      ///< F1: cusp load C_f (theta/pi)^2 sigma_f h^2 over the cusp base, x duty factor
+};
+/// Speed factor on breaking (physics.md §3.9, Lindqvist 1989).
+enum class speed_factor {
+    none,       ///< default: quasi-static failure loads
+    lindqvist,  ///< breaking x (1 + 1.4 v_n / sqrt(g h)); buoyancy x (1 + 9.4 V / sqrt(g L))
+};
+/// Drag on the turning cusp (physics.md §4.1, eq 3-47).
+enum class turning_drag {
+    moment_consistent,  ///< default: N_d from the drag moment about the hinge [D]
+    literal_0_1675,     ///< thesis constant 0.1675 with G = 1/(cos psi - mu sin psi) [G]
+};
+/// How the double counting between turning buoyancy and the buoyancy panels is avoided (§4.1).
+enum class double_counting_rule {
+    drop_turning_buoyancy,  ///< default: turning keeps drag only; buoyancy strips start at the WL
+    delay_coverage,         ///< turning keeps its hydrostatic moment M_b; strips start at D sin(psi)
+};
+/// Coverage of the bottom by submerged broken ice (physics.md §5.3, [G]).
+enum class coverage_rule {
+    flux_ratio,  ///< default: each bottom half covered by (broken-ice area flux) / (bottom area flux)
+    full,        ///< each bottom half fully covered whenever its side breaks any ice
+};
+/// Velocity used for the sliding/submergence kinetic energy (physics.md §4.2).
+enum class clearing_velocity {
+    local_speed,   ///< default: the hull point's speed over the ice |v_P| (= V straight ahead, eq 3-51)
+    local_normal,  ///< the segment's normal velocity into the ice v_n (physics.md §4.2 [G])
+    ship_speed,    ///< the ship's speed over ground at the centre of mass
+};
+
+/// Model options: module switches, formula choices, calibration constants, numerics.
+struct model_options {
+    // --- module switches (a disabled module contributes exactly zero)
+    bool breaking = true;
+    bool clearing = true;
+    bool buoyancy = true;
+
+    // --- breaking (physics.md §3)
+    breaking_formula breaking_model = breaking_formula::croasdale_line_load;
+    double breaking_factor = 1.0;         ///< kappa_b, calibration factor on breaking [-] ([G], 1)
+    bool in_plane_correction = true;      ///< apply k_ip of §3.5
+    double in_plane_eccentricity = 0.0;   ///< e / h, lever of the in-plane force above mid-plane [-]
+    speed_factor breaking_speed = speed_factor::none;
+    double cusp_coefficient = 3.32;       ///< C_f of Kashtelyan's cusp load [-] (verify)
+    double cusp_angle = 1.5707963267948966;  ///< cusp opening angle theta [rad] (90 deg, [G])
+    double cusp_duty_factor = 0.0;        ///< kappa of the cusp variant; 0 = delta_f/(3R) (§3.9)
+    double breaking_length_coeff = 0.25;  ///< C_l in R = C_l l_c (1 + C_v v_n) [-] ([G])
+    /// C_v [s/m] at the scale of the run. Default -0.1 s/m full scale x sqrt(21.8) (model scale).
+    double breaking_length_speed_coeff = -0.4669;
+    double min_breaking_length_factor = 0.1;  ///< floor on (1 + C_v v_n) [-]
+
+    // --- clearing (physics.md §4)
+    turning_drag turning = turning_drag::moment_consistent;
+    double drag_coefficient = 1.0;        ///< C_d of the turning cusp, after Kotras et al. (1983) [-]
+    double added_mass_factor = 1.0;       ///< k_am on Blevins plate added mass [-] ([G], 0.5..1)
+    clearing_velocity clearing_speed = clearing_velocity::local_speed;
+    double_counting_rule double_counting = double_counting_rule::drop_turning_buoyancy;
+
+    // --- buoyancy (physics.md §5)
+    coverage_rule coverage = coverage_rule::flux_ratio;
+    double bottom_length_fraction = 0.7;  ///< bottom covered from the leading end to this x L [-]
+    speed_factor buoyancy_speed = speed_factor::none;
+
+    // --- numerics
+    int segments_per_side = 60;           ///< waterline segments per side after resampling
+    /// The channel absorbs the waterline once the hull has moved this fraction of the mean
+    /// segment length since the last absorption; 0 = every step (the reference implementation).
+    double channel_update_distance = 0.25;
+    /// A waterline piece is in intact ice only if it lies outside the channel by more than this
+    /// fraction of the mean segment length (guards against exact-boundary noise) [-].
+    double contact_tolerance = 1e-3;
+    /// Channel boundary simplification tolerance, fraction of the contact tolerance [-].
+    double channel_simplify = 0.1;
+};
+
+/// Initial channel (open water and broken ice) at t = 0 (physics.md §2.2).
+struct initial_channel_def {
+    /// Distance from the hull's leading end (stem ahead, transom astern) to the straight ice
+    /// edge, along the direction of travel [m]. 0 = touching.
+    double edge_gap = 0.0;
+    /// Length of a pre-cut dock (a slot one waterline beam wide) into the ice beyond the edge [m].
+    double dock_length = 0.0;
+    /// Extent of the open water behind the edge, in ship lengths, along and across the track [-].
+    double open_water_extent = 2.0;
+};
+
+/// Everything that defines a model: built once, shared by many simulations.
+struct model_def {
+    hull_def hull;
+    ice_def ice;
+    model_options options;
+    initial_channel_def initial_channel;
+    double dt = 0.01;   ///< time step [s]
+};
+
+/// One waterline segment after resampling, body frame.
+struct hull_segment {
+    vec2 p1, p2;        ///< end points, stem-to-stern order on each side, CCW polygon order [m]
+    double psi1, psi2;  ///< normal frame angle at p1 and p2 [rad]
+    vec2 tangent;       ///< unit vector p1 -> p2
+    vec2 normal;        ///< unit outward horizontal normal (into the ice)
+    double length;      ///< [m]
+    int side;           ///< +1 starboard, -1 port
+};
+
+/// Validated, immutable model. Construct with make_model().
+class model {
+public:
+    const model_def& def() const noexcept { return def_; }
+    const ice_def& ice() const noexcept { return def_.ice; }
+    const model_options& options() const noexcept { return def_.options; }
+    double dt() const noexcept { return def_.dt; }
+    /// Waterline segments: starboard stem->stern, then port stern->stem (a CCW polygon).
+    const std::vector<hull_segment>& segments() const noexcept { return segments_; }
+    /// The resampled waterline polygon (CCW), body frame.
+    const ring& waterline() const noexcept { return waterline_; }
+    double mean_segment_length() const noexcept { return mean_segment_length_; }
+    double max_beam() const noexcept { return max_beam_; }
+    double x_fore() const noexcept { return x_fore_; }  ///< foremost waterline x [m]
+    double x_aft() const noexcept { return x_aft_; }    ///< aftmost waterline x [m]
+    double stem_psi() const noexcept { return stem_psi_; }    ///< psi at the stem [rad]
+    double stern_psi() const noexcept { return stern_psi_; }  ///< psi at the transom centre [rad]
+
+    explicit model(model_def def);  ///< prefer make_model()
+
+private:
+    model_def def_;
+    std::vector<hull_segment> segments_;
+    ring waterline_;
+    double mean_segment_length_ = 0.0, max_beam_ = 0.0, x_fore_ = 0.0, x_aft_ = 0.0;
+    double stem_psi_ = 0.0, stern_psi_ = 0.0;
+};
+
+/// Validates `def` (throws ihi::error{errc::invalid_input}) and builds the model.
+std::shared_ptr<const model> make_model(model_def def);
+
+}  // namespace ihi

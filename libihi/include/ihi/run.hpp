@@ -1,0 +1,52 @@
+#pragma once
+/// @file run.hpp  Running a scenario to completion and writing the run directory.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ihi/forces.hpp"
+#include "ihi/scenario.hpp"
+
+namespace ihi {
+
+/// Mean, standard deviation and 95th percentile of one load channel over the steady window.
+struct load_stats {
+    double mean = 0.0;
+    double std = 0.0;
+    double p95 = 0.0;
+};
+
+/// Statistics of the three loads of one module.
+struct force_stats {
+    load_stats X, Y, N;
+};
+
+/// Result of a complete run.
+struct run_result {
+    force_stats breaking, clearing, buoyancy, total;
+    double steady_from = 0.0;     ///< [s]
+    double duration = 0.0;        ///< [s]
+    std::int64_t steps = 0;
+    std::int64_t channel_updates = 0;
+    double wall_time = 0.0;       ///< [s]
+    double real_time_factor = 0.0;  ///< simulated time / wall time [-]
+    double wall_time_per_step = 0.0;  ///< [s]
+    double channel_width_mean = 0.0;  ///< over the steady window [m]
+    double channel_width_min = 0.0;
+    double channel_width_max = 0.0;
+};
+
+/// Progress callback: fraction done in [0, 1].
+using progress_fn = std::function<void(double)>;
+
+/// Runs the scenario in memory (no files). `progress` may be empty.
+run_result run_scenario(const scenario& s, const progress_fn& progress = {});
+
+/// Runs the scenario and writes the run directory `out_dir` (timeseries.csv, summary.json,
+/// waterline_loads.csv, channel.json, channel.svg). Files are written into a temporary sibling
+/// directory that is renamed to `out_dir` only when complete; an existing `out_dir` is replaced
+/// only then. Throws ihi::error{errc::io_error} if the directory cannot be written.
+run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir,
+                                     const progress_fn& progress = {});
+
+}  // namespace ihi

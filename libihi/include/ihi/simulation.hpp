@@ -1,0 +1,61 @@
+#pragma once
+/// @file simulation.hpp  The mutable state of one run and the step pipeline.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ihi/forces.hpp"
+#include "ihi/geometry.hpp"
+#include "ihi/model.hpp"
+#include "ihi/motion.hpp"
+
+namespace ihi {
+
+/// Contact state of one step, counted over the segments that break ice.
+struct contact_summary {
+    int n_contact = 0;    ///< segments with a part in intact ice and moving into it
+    int n_crushing = 0;
+    int n_bending = 0;
+    int n_shear = 0;
+    double contact_length = 0.0;  ///< total length in contact [m]
+};
+
+/// One run: pose, velocities, channel, step index and the last loads. Not thread-safe itself;
+/// many simulations may share one model across threads.
+class simulation {
+public:
+    /// Mode 1: ihi moves the ship along `motion` (sampled at step_index * dt).
+    simulation(std::shared_ptr<const model> model, std::shared_ptr<const motion> motion);
+    /// Mode 2: the host sets the pose and velocities before each step (set_ship_state()).
+    explicit simulation(std::shared_ptr<const model> model, motion_sample initial = {});
+    ~simulation();
+    simulation(simulation&&) noexcept;
+    simulation& operator=(simulation&&) noexcept;
+
+    /// Advances one model dt: motion -> contact -> forces -> sum -> channel update.
+    /// Throws ihi::error{errc::simulation_error} on non-finite values (the simulation then
+    /// refuses further steps with errc::illegal_state).
+    void step();
+    /// Mode 2: the pose and velocities to use in the next step().
+    void set_ship_state(const motion_sample& state);
+
+    std::int64_t step_index() const noexcept;
+    double time() const noexcept;  ///< step_index * dt [s]
+    const motion_sample& state() const noexcept;
+    const force_breakdown& forces() const noexcept;
+    const std::vector<segment_load>& segment_loads() const noexcept;
+    const contact_summary& contact() const noexcept;
+    /// Current channel (open water + broken ice), earth frame.
+    std::vector<polygon_with_holes> channel() const;
+    /// Total channel area [m^2].
+    double channel_area() const;
+    /// Number of channel absorptions (exact Boolean unions) so far.
+    std::int64_t channel_updates() const noexcept;
+    const model& get_model() const noexcept;
+
+private:
+    struct impl;
+    std::unique_ptr<impl> impl_;
+};
+
+}  // namespace ihi

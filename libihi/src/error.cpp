@@ -1,0 +1,31 @@
+#include "ihi/error.hpp"
+
+#include "ihi/forces.hpp"
+#include "ihi/version.hpp"
+
+namespace ihi {
+
+const char* library_version() noexcept { return IHI_VERSION_STRING; }
+
+const char* to_string(errc code) noexcept {
+    switch (code) {
+        case errc::invalid_input: return "invalid_input";
+        case errc::geometry_error: return "geometry_error";
+        case errc::simulation_error: return "simulation_error";
+        case errc::io_error: return "io_error";
+        case errc::illegal_state: return "illegal_state";
+    }
+    return "unknown";
+}
+
+const char* to_string(failure_mode mode) noexcept {
+    switch (mode) {
+        case failure_mode::none: return "none";
+        case failure_mode::crushing: return "crushing";
+        case failure_mode::bending: return "bending";
+        case failure_mode::shear: return "shear";
+    }
+    return "unknown";
+}
+
+}  // namespace ihi

@@ -1,0 +1,58 @@
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "ihi/error.hpp"
+#include "ihi/ice.hpp"
+#include "ihi/units.hpp"
+
+namespace ihi {
+
+ice_def complete_ice(ice_def ice) {
+    if (ice.crushing_strength == 0.0) ice.crushing_strength = 2.5 * ice.flexural_strength;
+    if (ice.shear_strength == 0.0) ice.shear_strength = 1.25 * ice.flexural_strength;
+    if (ice.elastic_modulus == 0.0) ice.elastic_modulus = 2000.0 * ice.flexural_strength;
+    return ice;
+}
+
+namespace {
+void check(const std::string& where, const char* key, double v, double lo, double hi, bool lo_open,
+           bool hi_open) {
+    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok)
+        throw error(errc::invalid_input,
+                    fmt::format("{}: {}: {:g} is out of range (allowed: {}{:g}, {:g}{})", where, key, v,
+                                lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]"));
+}
+}  // namespace
+
+void validate_ice(const ice_def& in, const std::string& where) {
+    const ice_def ice = complete_ice(in);
+    check(where, "thickness", ice.thickness, 0.0, 5.0, true, false);
+    check(where, "flexural_strength", ice.flexural_strength, 0.0, 2e6, true, false);
+    check(where, "crushing_strength", ice.crushing_strength, 0.0, 20e6, true, false);
+    check(where, "shear_strength", ice.shear_strength, 0.0, 5e6, true, false);
+    check(where, "elastic_modulus", ice.elastic_modulus, 0.0, 20e9, true, false);
+    check(where, "poisson", ice.poisson, 0.0, 0.5, false, true);
+    check(where, "water_density", ice.water_density, 950.0, 1100.0, false, false);
+    check(where, "density", ice.density, 700.0, ice.water_density, false, true);
+    check(where, "friction", ice.friction, 0.0, 1.0, false, false);
+}
+
+double characteristic_length(const ice_def& in) {
+    const ice_def ice = complete_ice(in);
+    const double h = ice.thickness;
+    const double D = ice.elastic_modulus * h * h * h / (12.0 * (1.0 - ice.poisson * ice.poisson));
+    return std::pow(D / (ice.water_density * units::g), 0.25);
+}
+
+double croasdale_line_load(const ice_def& in) {
+    const ice_def ice = complete_ice(in);
+    const double beta = 1.0 / (std::sqrt(2.0) * characteristic_length(ice));
+    // Maximum of e^-u sin u at u = pi/4 (= 0.322397); 6 x that = 1.934.
+    const double m_max = std::exp(-units::pi / 4.0) * std::sin(units::pi / 4.0);
+    return ice.flexural_strength * ice.thickness * ice.thickness * beta / (6.0 * m_max);
+}
+
+}  // namespace ihi

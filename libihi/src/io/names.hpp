@@ -1,0 +1,65 @@
+#pragma once
+// Names of the model options' choices, as used in scenario files and summary.json.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ihi/model.hpp"
+
+namespace ihi::io {
+
+template <class E>
+using choice_list = std::vector<std::pair<const char*, E>>;
+
+inline const choice_list<breaking_formula>& breaking_formula_names() {
+    static const choice_list<breaking_formula> v{{"croasdale_line_load", breaking_formula::croasdale_line_load},
+                                                 {"kashtelyan_cusp", breaking_formula::kashtelyan_cusp}};
+    return v;
+}
+inline const choice_list<speed_factor>& speed_factor_names() {
+    static const choice_list<speed_factor> v{{"none", speed_factor::none}, {"lindqvist", speed_factor::lindqvist}};
+    return v;
+}
+inline const choice_list<turning_drag>& turning_drag_names() {
+    static const choice_list<turning_drag> v{{"moment_consistent", turning_drag::moment_consistent},
+                                             {"literal_0_1675", turning_drag::literal_0_1675}};
+    return v;
+}
+inline const choice_list<double_counting_rule>& double_counting_names() {
+    static const choice_list<double_counting_rule> v{{"drop_turning_buoyancy", double_counting_rule::drop_turning_buoyancy},
+                                                     {"delay_coverage", double_counting_rule::delay_coverage}};
+    return v;
+}
+inline const choice_list<coverage_rule>& coverage_names() {
+    static const choice_list<coverage_rule> v{{"flux_ratio", coverage_rule::flux_ratio}, {"full", coverage_rule::full}};
+    return v;
+}
+inline const choice_list<clearing_velocity>& clearing_velocity_names() {
+    static const choice_list<clearing_velocity> v{{"local_speed", clearing_velocity::local_speed},
+                                                  {"local_normal", clearing_velocity::local_normal},
+                                                  {"ship_speed", clearing_velocity::ship_speed}};
+    return v;
+}
+
+template <class E>
+const char* name_of(const choice_list<E>& list, E e) {
+    for (const auto& [n, v] : list)
+        if (v == e) return n;
+    return "?";
+}
+
+template <class E>
+std::vector<std::string> names(const choice_list<E>& list) {
+    std::vector<std::string> out;
+    for (const auto& p : list) out.emplace_back(p.first);
+    return out;
+}
+
+template <class E>
+E value_of(const choice_list<E>& list, const std::string& name) {
+    for (const auto& [n, v] : list)
+        if (name == n) return v;
+    return list.front().second;
+}
+
+}  // namespace ihi::io

@@ -1,0 +1,389 @@
+// Running a scenario and writing its run directory (DESIGN.md §5 "Outputs of ihi run").
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "geometry/contact.hpp"
+#include "io/names.hpp"
+#include "ihi/error.hpp"
+#include "ihi/run.hpp"
+#include "ihi/simulation.hpp"
+#include "ihi/units.hpp"
+#include "ihi/version.hpp"
+#include "statistics.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ihi {
+namespace {
+
+// Everything recorded during a run, for the statistics and the files.
+struct recorder {
+    struct row {
+        double t;
+        motion_sample s;
+        force_breakdown f;
+        contact_summary c;
+    };
+    std::vector<row> rows;
+    // Per-segment time sums over the steady window.
+    struct seg_sum {
+        double contact_time = 0.0;      // steps in contact
+        double contact_length = 0.0;    // sum of contact length
+        double fn_mode[4] = {0, 0, 0, 0};  // breaking normal force by mode (index failure_mode)
+        generalized_force breaking, clearing, buoyancy;
+    };
+    std::vector<seg_sum> segs;
+    std::int64_t steady_steps = 0;
+};
+
+struct run_state {
+    recorder rec;
+    run_result result;
+    std::vector<polygon_with_holes> channel;
+    std::vector<double> widths;  // channel width samples along the steady track
+};
+
+run_state execute(const scenario& s, const progress_fn& progress) {
+    validate_scenario(s);
+    auto m = make_model(s.model);
+    simulation sim(m, s.manoeuvre);
+    run_state out;
+    recorder& rec = out.rec;
+    rec.segs.resize(m->segments().size());
+    const double dt = m->dt();
+    const auto n_steps = static_cast<std::int64_t>(std::llround(s.duration / dt));
+    const auto steady_k = static_cast<std::int64_t>(std::ceil(s.output.steady_from / dt - 1e-9));
+    rec.rows.reserve(static_cast<std::size_t>(n_steps + 1));
+    rec.rows.push_back({0.0, sim.state(), sim.forces(), sim.contact()});
+    const auto t0 = std::chrono::steady_clock::now();
+    std::int64_t last_progress = -1;
+    for (std::int64_t k = 1; k <= n_steps; ++k) {
+        sim.step();
+        rec.rows.push_back({static_cast<double>(k) * dt, sim.state(), sim.forces(), sim.contact()});
+        if (k >= steady_k) {
+            ++rec.steady_steps;
+            const auto& loads = sim.segment_loads();
+            for (std::size_t i = 0; i < loads.size(); ++i) {
+                const segment_load& l = loads[i];
+                auto& a = rec.segs[i];
+                if (l.contact_length > 0.0) a.contact_time += 1.0;
+                a.contact_length += l.contact_length;
+                a.fn_mode[static_cast<int>(l.mode)] += l.breaking_normal_force;
+                a.breaking += l.breaking;
+                a.clearing += l.clearing;
+                a.buoyancy += l.buoyancy;
+            }
+        }
+        if (progress) {
+            const std::int64_t pct = k * 100 / n_steps;
+            if (pct != last_progress) {
+                progress(static_cast<double>(k) / static_cast<double>(n_steps));
+                last_progress = pct;
+            }
+        }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Statistics over the steady window.
+    run_result& r = out.result;
+    auto stats_of = [&](auto pick) {
+        std::vector<double> v;
+        for (const auto& row : rec.rows)
+            if (row.t >= s.output.steady_from - 1e-9 && row.t > 0.0) v.push_back(pick(row));
+        return compute_stats(std::move(v));
+    };
+    auto module_stats = [&](generalized_force force_breakdown::*mod) {
+        force_stats fs_;
+        fs_.X = stats_of([&](const recorder::row& row) { return (row.f.*mod).X; });
+        fs_.Y = stats_of([&](const recorder::row& row) { return (row.f.*mod).Y; });
+        fs_.N = stats_of([&](const recorder::row& row) { return (row.f.*mod).N; });
+        return fs_;
+    };
+    r.breaking = module_stats(&force_breakdown::breaking);
+    r.clearing = module_stats(&force_breakdown::clearing);
+    r.buoyancy = module_stats(&force_breakdown::buoyancy);
+    r.total = module_stats(&force_breakdown::total);
+    r.steady_from = s.output.steady_from;
+    r.duration = s.duration;
+    r.steps = n_steps;
+    r.channel_updates = sim.channel_updates();
+    r.wall_time = wall;
+    r.real_time_factor = wall > 0.0 ? s.duration / wall : 0.0;
+    r.wall_time_per_step = n_steps > 0 ? wall / static_cast<double>(n_steps) : 0.0;
+
+    // Channel width along the steady part of the track, well behind the ship (1 L astern of the
+    // centre of mass at the end of the run), sampled every mean segment length.
+    out.channel = sim.channel();
+    const geometry::channel_edges edges(out.channel);
+    const double L = m->def().hull.length;
+    const auto& final_pose = sim.state().pose;
+    double last_x = std::numeric_limits<double>::quiet_NaN(), last_y = 0.0;
+    for (const auto& row : rec.rows) {
+        if (row.t < s.output.steady_from) continue;
+        const pose& q = row.s.pose;
+        if (std::hypot(q.x - final_pose.x, q.y - final_pose.y) < L) break;
+        if (std::isfinite(last_x) && std::hypot(q.x - last_x, q.y - last_y) < m->mean_segment_length()) continue;
+        last_x = q.x;
+        last_y = q.y;
+        const vec2 n{-std::sin(q.psi), std::cos(q.psi)};
+        const double w = geometry::channel_width_at(edges, {q.x, q.y}, n);
+        if (w > 0.0) out.widths.push_back(w);
+    }
+    if (!out.widths.empty()) {
+        double sum = 0.0;
+        r.channel_width_min = r.channel_width_max = out.widths.front();
+        for (double w : out.widths) {
+            sum += w;
+            r.channel_width_min = std::min(r.channel_width_min, w);
+            r.channel_width_max = std::max(r.channel_width_max, w);
+        }
+        r.channel_width_mean = sum / static_cast<double>(out.widths.size());
+    }
+    return out;
+}
+
+std::string num(double v) { return fmt::format("{:.9g}", v); }
+
+void write_file(const fs::path& p, const std::string& content) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    if (!out) throw error(errc::io_error, p.string() + ": cannot write file");
+    out << content;
+    out.flush();
+    if (!out) throw error(errc::io_error, p.string() + ": write failed (disk full?)");
+}
+
+std::string timeseries_csv(const scenario& s, const recorder& rec) {
+    std::string out =
+        "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,"
+        "X_breaking_N,Y_breaking_N,N_breaking_Nm,X_clearing_N,Y_clearing_N,N_clearing_Nm,"
+        "X_buoyancy_N,Y_buoyancy_N,N_buoyancy_Nm,X_total_N,Y_total_N,N_total_Nm,"
+        "contact_length_m,n_contact,n_crushing,n_bending,n_shear\n";
+    const int every = std::max(1, s.output.timeseries_every);
+    for (std::size_t i = 0; i < rec.rows.size(); i += static_cast<std::size_t>(every)) {
+        const auto& r = rec.rows[i];
+        const auto& q = r.s.pose;
+        const auto& v = r.s.velocity;
+        auto g = [&](const generalized_force& f) { return fmt::format("{},{},{}", num(f.X), num(f.Y), num(f.N)); };
+        out += fmt::format("{:.6f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.t, num(q.x), num(q.y), num(q.psi), num(v.u),
+                           num(v.v), num(v.r), g(r.f.breaking), g(r.f.clearing), g(r.f.buoyancy), g(r.f.total),
+                           num(r.c.contact_length), r.c.n_contact, r.c.n_crushing, r.c.n_bending, r.c.n_shear);
+    }
+    return out;
+}
+
+std::string waterline_csv(const model& m, const recorder& rec) {
+    std::string out =
+        "segment,side,x1_m,y1_m,x2_m,y2_m,psi1_deg,psi2_deg,length_m,contact_fraction,"
+        "mean_contact_length_m,line_load_crushing_Npm,line_load_bending_Npm,line_load_shear_Npm,"
+        "X_breaking_N,Y_breaking_N,X_clearing_N,Y_clearing_N,X_buoyancy_N,Y_buoyancy_N\n";
+    const double n = std::max<double>(1.0, static_cast<double>(rec.steady_steps));
+    const auto& segs = m.segments();
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+        const auto& sg = segs[i];
+        const auto& a = rec.segs[i];
+        // Time-mean normal line load on the hull face: mean breaking normal force / segment length.
+        auto ll = [&](failure_mode md) { return num(a.fn_mode[static_cast<int>(md)] / n / sg.length); };
+        out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, sg.side > 0 ? "starboard" : "port",
+                           num(sg.p1.x), num(sg.p1.y), num(sg.p2.x), num(sg.p2.y), num(units::rad_to_deg(sg.psi1)),
+                           num(units::rad_to_deg(sg.psi2)), num(sg.length), num(a.contact_time / n),
+                           num(a.contact_length / n), ll(failure_mode::crushing), ll(failure_mode::bending),
+                           ll(failure_mode::shear), num(a.breaking.X / n), num(a.breaking.Y / n), num(a.clearing.X / n),
+                           num(a.clearing.Y / n), num(a.buoyancy.X / n), num(a.buoyancy.Y / n));
+    }
+    return out;
+}
+
+nlohmann::json ring_json(const ring& r) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& v : r) a.push_back({v.x, v.y});
+    return a;
+}
+
+std::string channel_json(const run_state& st) {
+    nlohmann::json j;
+    j["frame"] = "earth: x along the initial heading, y to starboard, metres";
+    j["orientation"] = "outer boundaries counter-clockwise in (x, y) numbers, holes clockwise";
+    nlohmann::json polys = nlohmann::json::array();
+    for (const auto& p : st.channel) {
+        nlohmann::json holes = nlohmann::json::array();
+        for (const auto& h : p.holes) holes.push_back(ring_json(h));
+        polys.push_back({{"outer", ring_json(p.outer)}, {"holes", holes}});
+    }
+    j["channel"] = polys;
+    nlohmann::json track = nlohmann::json::array();
+    const std::size_t every = std::max<std::size_t>(1, st.rec.rows.size() / 2000);
+    for (std::size_t i = 0; i < st.rec.rows.size(); i += every) {
+        const auto& r = st.rec.rows[i];
+        track.push_back({r.t, r.s.pose.x, r.s.pose.y, r.s.pose.psi});
+    }
+    j["track_columns"] = {"t_s", "x_m", "y_m", "psi_rad"};
+    j["track"] = track;
+    return j.dump(1) + "\n";
+}
+
+std::string channel_svg(const run_state& st, const model& m) {
+    // Chart view: x (north) up, y (east) to the right: screen X = y, screen Y = -x.
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    auto grow = [&](double x, double y) {
+        xmin = std::min(xmin, x); xmax = std::max(xmax, x); ymin = std::min(ymin, y); ymax = std::max(ymax, y);
+    };
+    for (const auto& r : st.rec.rows) grow(r.s.pose.x, r.s.pose.y);
+    const double L = m.def().hull.length;
+    xmin -= L; xmax += L; ymin -= L; ymax += L;
+    auto clampx = [&](double x) { return std::clamp(x, xmin, xmax); };
+    auto clampy = [&](double y) { return std::clamp(y, ymin, ymax); };
+    const double w = ymax - ymin, h = xmax - xmin;
+    const double scale = 800.0 / std::max(w, h);
+    std::string out = fmt::format(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" viewBox=\"{} {} {} {}\">\n"
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"#e8f0f8\"/>\n",
+        w * scale, h * scale, num(ymin), num(-xmax), num(w), num(h), num(ymin), num(-xmax), num(w), num(h));
+    auto path = [&](const ring& r) {
+        std::string d;
+        for (std::size_t i = 0; i < r.size(); ++i)
+            d += fmt::format("{}{} {} ", i == 0 ? "M" : "L", num(clampy(r[i].y)), num(-clampx(r[i].x)));
+        return d + "Z ";
+    };
+    std::string d;
+    for (const auto& p : st.channel) {
+        d += path(p.outer);
+        for (const auto& hh : p.holes) d += path(hh);
+    }
+    out += fmt::format("<path d=\"{}\" fill=\"#2a6fb0\" fill-opacity=\"0.55\" fill-rule=\"evenodd\" stroke=\"#123\" stroke-width=\"{}\"/>\n", d, num(0.002 * L));
+    std::string t;
+    const std::size_t every = std::max<std::size_t>(1, st.rec.rows.size() / 1000);
+    for (std::size_t i = 0; i < st.rec.rows.size(); i += every)
+        t += fmt::format("{}{} {} ", i == 0 ? "M" : "L", num(st.rec.rows[i].s.pose.y), num(-st.rec.rows[i].s.pose.x));
+    out += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#c00\" stroke-width=\"{}\"/>\n", t, num(0.01 * L));
+    // The hull at the end of the run.
+    const pose& q = st.rec.rows.back().s.pose;
+    std::string hull;
+    const auto& wl = m.waterline();
+    for (std::size_t i = 0; i < wl.size(); ++i) {
+        const double X = q.x + std::cos(q.psi) * wl[i].x - std::sin(q.psi) * wl[i].y;
+        const double Y = q.y + std::sin(q.psi) * wl[i].x + std::cos(q.psi) * wl[i].y;
+        hull += fmt::format("{}{} {} ", i == 0 ? "M" : "L", num(Y), num(-X));
+    }
+    out += fmt::format("<path d=\"{}Z\" fill=\"#444\" stroke=\"none\"/>\n</svg>\n", hull);
+    return out;
+}
+
+nlohmann::json stats_json(const load_stats& s) { return {{"mean", s.mean}, {"std", s.std}, {"p95", s.p95}}; }
+nlohmann::json force_json(const force_stats& f) {
+    return {{"X_N", stats_json(f.X)}, {"Y_N", stats_json(f.Y)}, {"N_Nm", stats_json(f.N)}};
+}
+
+std::string summary_json(const scenario& s, const model& m, const run_state& st) {
+    const auto& r = st.result;
+    const auto& o = m.options();
+    const auto& ice = m.ice();
+    nlohmann::json j;
+    j["software"] = {{"name", "ihi"}, {"version", library_version()}};
+    j["scenario"] = {{"name", s.name},
+                     {"file", s.path},
+                     {"hull", m.def().hull.name},
+                     {"manoeuvre", s.manoeuvre->type()},
+                     {"speed_mps", s.manoeuvre->nominal_speed()},
+                     {"duration_s", s.duration},
+                     {"dt_s", m.dt()}};
+    j["ice"] = {{"thickness_m", ice.thickness},         {"flexural_strength_Pa", ice.flexural_strength},
+                {"crushing_strength_Pa", ice.crushing_strength}, {"shear_strength_Pa", ice.shear_strength},
+                {"elastic_modulus_Pa", ice.elastic_modulus}, {"poisson", ice.poisson},
+                {"density_kgpm3", ice.density},          {"water_density_kgpm3", ice.water_density},
+                {"friction", ice.friction},
+                {"characteristic_length_m", characteristic_length(ice)},
+                {"croasdale_line_load_Npm", croasdale_line_load(ice)}};
+    j["options"] = {{"breaking", o.breaking},
+                    {"clearing", o.clearing},
+                    {"buoyancy", o.buoyancy},
+                    {"breaking_model", io::name_of(io::breaking_formula_names(), o.breaking_model)},
+                    {"breaking_factor", o.breaking_factor},
+                    {"in_plane_correction", o.in_plane_correction},
+                    {"in_plane_eccentricity", o.in_plane_eccentricity},
+                    {"breaking_speed_factor", io::name_of(io::speed_factor_names(), o.breaking_speed)},
+                    {"breaking_length_coeff", o.breaking_length_coeff},
+                    {"breaking_length_speed_coeff_spm", o.breaking_length_speed_coeff},
+                    {"turning_drag", io::name_of(io::turning_drag_names(), o.turning)},
+                    {"drag_coefficient", o.drag_coefficient},
+                    {"added_mass_factor", o.added_mass_factor},
+                    {"clearing_velocity", io::name_of(io::clearing_velocity_names(), o.clearing_speed)},
+                    {"double_counting", io::name_of(io::double_counting_names(), o.double_counting)},
+                    {"coverage", io::name_of(io::coverage_names(), o.coverage)},
+                    {"bottom_length_fraction", o.bottom_length_fraction},
+                    {"buoyancy_speed_factor", io::name_of(io::speed_factor_names(), o.buoyancy_speed)},
+                    {"segments_per_side", o.segments_per_side},
+                    {"mean_segment_length_m", m.mean_segment_length()},
+                    {"channel_update_distance", o.channel_update_distance},
+                    {"contact_tolerance", o.contact_tolerance}};
+    j["window"] = {{"steady_from_s", r.steady_from},
+                   {"to_s", r.duration},
+                   {"reason", "statistics start once the entry transient is over: by default after the hull has "
+                              "travelled 1.5 waterline lengths into the ice"}};
+    j["loads"] = {{"breaking", force_json(r.breaking)},
+                  {"clearing", force_json(r.clearing)},
+                  {"buoyancy", force_json(r.buoyancy)},
+                  {"total", force_json(r.total)}};
+    j["channel"] = {{"width_mean_m", r.channel_width_mean},
+                    {"width_min_m", r.channel_width_min},
+                    {"width_max_m", r.channel_width_max},
+                    {"width_samples", st.widths.size()},
+                    {"updates", r.channel_updates}};
+    j["steps"] = r.steps;
+    // Timing varies run to run; it is the only block that does (determinism tests skip it).
+    j["performance"] = {{"wall_time_s", r.wall_time},
+                        {"wall_time_per_step_s", r.wall_time_per_step},
+                        {"real_time_factor", r.real_time_factor}};
+    return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+run_result run_scenario(const scenario& s, const progress_fn& progress) { return execute(s, progress).result; }
+
+run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir, const progress_fn& progress) {
+    const fs::path target = fs::absolute(fs::path(out_dir)).lexically_normal();
+    const fs::path parent = target.parent_path();
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (!fs::is_directory(parent))
+        throw error(errc::io_error, parent.string() + ": cannot create the output's parent directory");
+    // Run first (bad input fails before anything is written), then write into a temporary
+    // sibling and rename it into place when complete.
+    const run_state st = execute(s, progress);
+    const auto m = make_model(s.model);
+    const fs::path tmp = parent / fmt::format(".{}.incomplete-{}", target.filename().string(), ::getpid());
+    fs::remove_all(tmp, ec);
+    if (!fs::create_directory(tmp, ec) || ec)
+        throw error(errc::io_error, tmp.string() + ": cannot create the temporary output directory: " + ec.message());
+    try {
+        write_file(tmp / "timeseries.csv", timeseries_csv(s, st.rec));
+        write_file(tmp / "waterline_loads.csv", waterline_csv(*m, st.rec));
+        write_file(tmp / "channel.json", channel_json(st));
+        write_file(tmp / "channel.svg", channel_svg(st, *m));
+        write_file(tmp / "summary.json", summary_json(s, *m, st));
+        if (fs::exists(target)) {
+            const fs::path old = parent / fmt::format(".{}.old-{}", target.filename().string(), ::getpid());
+            fs::rename(target, old);
+            fs::rename(tmp, target);
+            fs::remove_all(old, ec);
+        } else {
+            fs::rename(tmp, target);
+        }
+    } catch (const fs::filesystem_error& e) {
+        fs::remove_all(tmp, ec);
+        throw error(errc::io_error, std::string("writing ") + target.string() + ": " + e.what());
+    } catch (...) {
+        fs::remove_all(tmp, ec);
+        throw;
+    }
+    return st.result;
+}
+
+}  // namespace ihi

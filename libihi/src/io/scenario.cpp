@@ -1,0 +1,168 @@
+// Scenario files (DESIGN.md §5). Every key is checked; unknown keys are errors.
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "io/names.hpp"
+#include "io/toml_reader.hpp"
+#include "ihi/error.hpp"
+#include "ihi/scenario.hpp"
+#include "ihi/units.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ihi {
+namespace {
+
+template <class E>
+void read_choice(io::table_reader& t, const char* key, const io::choice_list<E>& list, E& target) {
+    if (auto v = t.optional_choice(key, io::names(list))) target = io::value_of(list, *v);
+}
+
+void read_options(io::table_reader& t, model_options& o) {
+    auto flag = [&](const char* key, bool& v) {
+        if (auto b = t.optional_bool(key)) v = *b;
+    };
+    auto number = [&](const char* key, io::range r, double& v) {
+        if (auto x = t.optional_number(key, r)) v = *x;
+    };
+    flag("breaking", o.breaking);
+    flag("clearing", o.clearing);
+    flag("buoyancy", o.buoyancy);
+    read_choice(t, "breaking_model", io::breaking_formula_names(), o.breaking_model);
+    number("breaking_factor", {0.0, 100.0}, o.breaking_factor);
+    flag("in_plane_correction", o.in_plane_correction);
+    number("in_plane_eccentricity", {0.0, 0.5}, o.in_plane_eccentricity);
+    read_choice(t, "breaking_speed_factor", io::speed_factor_names(), o.breaking_speed);
+    number("cusp_coefficient", {0.0, 100.0, true}, o.cusp_coefficient);
+    if (auto a = t.optional_angle("cusp_angle", {1.0, 180.0})) o.cusp_angle = *a;
+    number("cusp_duty_factor", {0.0, 1.0}, o.cusp_duty_factor);
+    number("breaking_length_coeff", {1e-3, 10.0}, o.breaking_length_coeff);
+    number("breaking_length_speed_coeff", {-100.0, 100.0}, o.breaking_length_speed_coeff);
+    number("min_breaking_length_factor", {1e-3, 1.0}, o.min_breaking_length_factor);
+    read_choice(t, "turning_drag", io::turning_drag_names(), o.turning);
+    number("drag_coefficient", {0.0, 10.0}, o.drag_coefficient);
+    number("added_mass_factor", {0.0, 2.0}, o.added_mass_factor);
+    read_choice(t, "clearing_velocity", io::clearing_velocity_names(), o.clearing_speed);
+    read_choice(t, "double_counting", io::double_counting_names(), o.double_counting);
+    read_choice(t, "coverage", io::coverage_names(), o.coverage);
+    number("bottom_length_fraction", {0.0, 1.0}, o.bottom_length_fraction);
+    read_choice(t, "buoyancy_speed_factor", io::speed_factor_names(), o.buoyancy_speed);
+    if (auto n = t.optional_integer("segments_per_side", 4, 4000)) o.segments_per_side = static_cast<int>(*n);
+    number("channel_update_distance", {0.0, 10.0}, o.channel_update_distance);
+    number("contact_tolerance", {1e-9, 0.1}, o.contact_tolerance);
+    number("channel_simplify", {0.0, 1.0}, o.channel_simplify);
+    t.finish();
+}
+
+void read_ice(io::table_reader& t, ice_def& ice) {
+    ice.thickness = t.number_or("thickness", {0.0, 5.0, true}, ice.thickness);
+    ice.flexural_strength = t.number_or("flexural_strength", {0.0, 2e6, true}, ice.flexural_strength);
+    ice.crushing_strength = t.number_or("crushing_strength", {0.0, 20e6, true}, 0.0);
+    ice.shear_strength = t.number_or("shear_strength", {0.0, 5e6, true}, 0.0);
+    ice.elastic_modulus = t.number_or("elastic_modulus", {0.0, 20e9, true}, 0.0);
+    ice.poisson = t.number_or("poisson", {0.0, 0.5, false, true}, ice.poisson);
+    ice.water_density = t.number_or("water_density", {950.0, 1100.0}, ice.water_density);
+    ice.density = t.number_or("density", {700.0, ice.water_density, false, true}, ice.density);
+    ice.friction = t.number_or("friction", {0.0, 1.0}, ice.friction);
+    t.finish();
+}
+
+}  // namespace
+
+scenario load_scenario(const std::string& path) {
+    const toml::table root = io::parse_toml_file(path);
+    io::table_reader r(root, path, "");
+    scenario s;
+    s.path = path;
+    s.name = r.optional_string("name").value_or(fs::path(path).stem().string());
+    r.optional_string("description");
+    const fs::path base = fs::path(path).parent_path();
+
+    // [ship]
+    {
+        io::table_reader ship = r.table("ship");
+        const std::string hull = ship.string("hull");
+        const fs::path hp = fs::path(hull).is_absolute() ? fs::path(hull) : base / hull;
+        if (!fs::exists(hp)) ship.fail_node(*ship.raw().get("hull"), "hull", "file not found: " + hp.string());
+        s.model.hull = load_hull(hp.lexically_normal().string());
+        ship.finish();
+    }
+    // [ice]
+    if (auto ice = r.optional_table("ice")) read_ice(*ice, s.model.ice);
+    // [options]
+    if (auto opt = r.optional_table("options")) read_options(*opt, s.model.options);
+    // [channel]
+    if (auto ch = r.optional_table("channel")) {
+        s.model.initial_channel.edge_gap = ch->number_or("edge_gap", {0.0, 1e4}, 0.0);
+        s.model.initial_channel.dock_length = ch->number_or("dock_length", {0.0, 1e4}, 0.0);
+        s.model.initial_channel.open_water_extent = ch->number_or("open_water_extent", {1.0, 100.0}, 2.0);
+        ch->finish();
+    }
+    // [simulation]
+    io::table_reader sim = r.table("simulation");
+    const toml::source_region sim_where = sim.raw().source();
+    s.model.dt = sim.number("dt", {0.0, 10.0, true});
+    sim.finish();
+    // [manoeuvre]
+    io::table_reader mn = r.table("manoeuvre");
+    const toml::source_region mn_where = mn.raw().source();
+    const auto type_opt = mn.optional_choice("type", {"straight", "backing"});
+    if (!type_opt) mn.fail("type", "missing required key (allowed: straight, backing)");
+    const std::string type = *type_opt;
+    auto speed = mn.optional_number("speed", {0.0, 20.0, true});
+    auto speed_kn = mn.optional_number("speed_kn", {0.0, 40.0, true});
+    if (speed && speed_kn) mn.fail("speed_kn", "speed given twice (speed and speed_kn); keep one");
+    if (!speed && !speed_kn) mn.fail("speed", "missing required key (allowed: (0, 20] m/s, or speed_kn)");
+    const double V = speed ? *speed : units::kn_to_mps(*speed_kn);
+    s.duration = mn.number("duration", {0.0, 1e7, true});
+    pose start;
+    start.psi = mn.optional_angle("heading", {-360.0, 360.0}).value_or(0.0);
+    mn.finish();
+    s.manoeuvre = type == "straight" ? make_straight(V, start) : make_backing(V, start);
+    // [output]
+    const double L = s.model.hull.length;
+    s.output.steady_from = (1.5 * L + s.model.initial_channel.edge_gap + s.model.initial_channel.dock_length) / V;
+    if (auto out = r.optional_table("output")) {
+        const toml::node* sf = out->raw().get("steady_from");
+        s.output.steady_from = out->number_or("steady_from", {0.0, 1e7}, s.output.steady_from);
+        s.output.timeseries_every = static_cast<int>(out->optional_integer("timeseries_every", 1, 1000000).value_or(1));
+        if (sf && s.output.steady_from >= s.duration)
+            io::fail_at(path, sf->source(), "output.steady_from",
+                        fmt::format("{:g} s is not before the end of the run (allowed: [0, manoeuvre.duration = {:g} s))", s.output.steady_from, s.duration));
+        out->finish();
+    }
+    r.finish();
+    if (s.output.steady_from >= s.duration)
+        io::fail_at(path, mn_where, "manoeuvre.duration",
+                    fmt::format("{:g} s leaves no steady window: the default window starts at {:g} s (after 1.5 ship lengths in the ice); "
+                                "allowed: > {:g} s, or set output.steady_from", s.duration, s.output.steady_from, s.output.steady_from));
+    try {
+        validate_scenario(s);
+    } catch (const error& e) {
+        io::fail_at(path, sim_where, "simulation.dt", e.what());
+    }
+    return s;
+}
+
+void validate_scenario(const scenario& s) {
+    if (!s.manoeuvre) throw error(errc::invalid_input, "scenario: no manoeuvre");
+    if (!std::isfinite(s.duration) || s.duration <= 0.0) throw error(errc::invalid_input, "scenario: duration must be > 0 s");
+    if (!(s.output.steady_from >= 0.0 && s.output.steady_from < s.duration))
+        throw error(errc::invalid_input, "scenario: output.steady_from must be in [0, duration)");
+    auto m = make_model(s.model);
+    if (s.duration / m->dt() > 2e9) throw error(errc::invalid_input, "scenario: more than 2e9 steps");
+    // The hull must not jump more than one segment length per step (physics.md §2.2 asks for
+    // 0.25; more than 1 would skip ice).
+    const double half_len = 0.5 * (m->x_fore() - m->x_aft());
+    const auto v = s.manoeuvre->sample(0.0).velocity;
+    const double vmax = std::hypot(std::abs(v.u) + std::abs(v.r) * 0.5 * m->max_beam(), std::abs(v.v) + std::abs(v.r) * half_len);
+    const double jump = vmax * m->dt();
+    if (jump > m->mean_segment_length())
+        throw error(errc::invalid_input,
+                    fmt::format("dt = {:g} s moves the hull {:.3g} m per step, more than one segment ({:.3g} m; allowed: dt <= {:.3g} s, "
+                                "0.25 segment per step recommended)", m->dt(), jump, m->mean_segment_length(), m->mean_segment_length() / vmax));
+}
+
+}  // namespace ihi

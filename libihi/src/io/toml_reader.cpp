@@ -1,0 +1,210 @@
+#include "io/toml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "ihi/error.hpp"
+#include "ihi/units.hpp"
+
+namespace ihi::io {
+
+toml::table parse_toml_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw error(errc::io_error, path + ": cannot open file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    try {
+        return toml::parse(ss.str(), path);
+    } catch (const toml::parse_error& e) {
+        const auto& b = e.source().begin;
+        throw error(errc::invalid_input,
+                    fmt::format("{}:{}:{}: syntax: {}", path, b.line, b.column, e.description()));
+    }
+}
+
+void fail_at(const std::string& file, const toml::source_region& where, const std::string& key,
+             const std::string& problem) {
+    throw error(errc::invalid_input,
+                fmt::format("{}:{}:{}: {}: {}", file, where.begin.line, where.begin.column, key, problem));
+}
+
+std::string range::text() const {
+    return fmt::format("{}{:g}, {:g}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+}
+
+bool range::contains(double v) const {
+    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+}
+
+table_reader::table_reader(const toml::table& table, std::string file, std::string prefix)
+    : table_(&table), file_(std::move(file)), prefix_(std::move(prefix)) {}
+
+namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> d(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t prev = d[0];
+        d[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t cur = d[j];
+            d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            prev = cur;
+        }
+    }
+    return d[b.size()];
+}
+}  // namespace
+
+void table_reader::fail(const std::string& key, const std::string& problem) const {
+    // A key given but misspelt is the usual cause of a missing key: name it.
+    const toml::node* n = table_->get(key);
+    if (n) fail_at(file_, n->source(), qualified(key), problem);
+    std::string hint;
+    for (const auto& [k, v] : *table_) {
+        const std::string other(k.str());
+        if (!used_.count(other) && edit_distance(other, key) <= 3) {
+            hint = fmt::format("; found unknown key '{}' at line {}", other, k.source().begin.line);
+            break;
+        }
+    }
+    fail_at(file_, table_->source(), qualified(key), problem + hint);
+}
+
+void table_reader::fail_node(const toml::node& node, const std::string& key,
+                             const std::string& problem) const {
+    fail_at(file_, node.source(), qualified(key), problem);
+}
+
+const toml::node* table_reader::get(const std::string& key) {
+    used_.insert(key);
+    return table_->get(key);
+}
+
+static std::optional<double> as_double(const toml::node& n) {
+    if (auto v = n.as_floating_point()) return v->get();
+    if (auto v = n.as_integer()) return static_cast<double>(v->get());
+    return std::nullopt;
+}
+
+std::optional<double> table_reader::optional_number(const std::string& key, range r) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    auto v = as_double(*n);
+    if (!v) fail_node(*n, key, "expected a number (allowed: " + r.text() + ")");
+    if (!std::isfinite(*v)) fail_node(*n, key, "not a finite number (allowed: " + r.text() + ")");
+    if (!r.contains(*v))
+        fail_node(*n, key, fmt::format("{:g} is out of range (allowed: {})", *v, r.text()));
+    return v;
+}
+
+double table_reader::number(const std::string& key, range r) {
+    auto v = optional_number(key, r);
+    if (!v) fail(key, "missing required key (allowed: " + r.text() + ")");
+    return *v;
+}
+
+std::optional<double> table_reader::optional_angle(const std::string& base, range r_deg) {
+    auto deg = optional_number(base + "_deg", r_deg);
+    range r_rad{units::deg_to_rad(r_deg.lo), units::deg_to_rad(r_deg.hi), r_deg.lo_open, r_deg.hi_open};
+    auto rad = optional_number(base + "_rad", r_rad);
+    if (deg && rad) fail(base + "_deg", "given twice (as _deg and _rad); keep one");
+    if (deg) return units::deg_to_rad(*deg);
+    return rad;
+}
+
+std::optional<long long> table_reader::optional_integer(const std::string& key, long long lo,
+                                                        long long hi) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    auto v = n->as_integer();
+    const std::string allowed = fmt::format("(allowed: integer in [{}, {}])", lo, hi);
+    if (!v) fail_node(*n, key, "expected an integer " + allowed);
+    if (v->get() < lo || v->get() > hi)
+        fail_node(*n, key, fmt::format("{} is out of range {}", v->get(), allowed));
+    return v->get();
+}
+
+long long table_reader::integer(const std::string& key, long long lo, long long hi) {
+    auto v = optional_integer(key, lo, hi);
+    if (!v) fail(key, fmt::format("missing required key (allowed: integer in [{}, {}])", lo, hi));
+    return *v;
+}
+
+std::optional<std::string> table_reader::optional_string(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    auto v = n->as_string();
+    if (!v) fail_node(*n, key, "expected a string");
+    return v->get();
+}
+
+std::string table_reader::string(const std::string& key) {
+    auto v = optional_string(key);
+    if (!v) fail(key, "missing required key (allowed: a string)");
+    return *v;
+}
+
+std::optional<std::string> table_reader::optional_choice(const std::string& key,
+                                                         const std::vector<std::string>& choices) {
+    const toml::node* n = table_->get(key);
+    auto v = optional_string(key);
+    if (!v) return std::nullopt;
+    for (const auto& c : choices)
+        if (*v == c) return v;
+    std::string allowed;
+    for (const auto& c : choices) allowed += (allowed.empty() ? "" : ", ") + c;
+    fail_node(*n, key, "'" + *v + "' is not a valid choice (allowed: " + allowed + ")");
+}
+
+std::optional<bool> table_reader::optional_bool(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    auto v = n->as_boolean();
+    if (!v) fail_node(*n, key, "expected true or false");
+    return v->get();
+}
+
+std::optional<table_reader> table_reader::optional_table(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    auto t = n->as_table();
+    if (!t) fail_node(*n, key, "expected a table");
+    return table_reader(*t, file_, qualified(key));
+}
+
+table_reader table_reader::table(const std::string& key) {
+    auto t = optional_table(key);
+    if (!t) fail(key, "missing required table [" + qualified(key) + "]");
+    return *t;
+}
+
+const toml::array* table_reader::optional_array(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return nullptr;
+    auto a = n->as_array();
+    if (!a) fail_node(*n, key, "expected an array");
+    return a;
+}
+
+void table_reader::finish() const {
+    for (const auto& [k, v] : *table_) {
+        const std::string key(k.str());
+        if (!used_.count(key)) fail_at(file_, k.source(), qualified(key), "unknown key (check the spelling; see the file format documentation)");
+    }
+}
+
+double array_number(const table_reader& r, const toml::node& node, const std::string& key) {
+    auto v = as_double(node);
+    if (!v) r.fail_node(node, key, "expected a number");
+    if (!std::isfinite(*v)) r.fail_node(node, key, "not a finite number");
+    return *v;
+}
+
+}  // namespace ihi::io

@@ -1,0 +1,73 @@
+#pragma once
+// Strict TOML reading: every key is checked (type, finiteness, range) and unknown keys are
+// errors. Messages: `FILE:LINE:COL: KEY: problem (allowed: ...)`.
+#include <toml++/toml.h>
+
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace ihi::io {
+
+/// Parses a TOML file; throws ihi::error (io_error if unreadable, invalid_input on syntax).
+toml::table parse_toml_file(const std::string& path);
+
+/// Throws ihi::error{invalid_input} with the position of `node` (or of the table if null).
+[[noreturn]] void fail_at(const std::string& file, const toml::source_region& where,
+                          const std::string& key, const std::string& problem);
+
+struct range {
+    double lo, hi;
+    bool lo_open = false, hi_open = false;
+    std::string text() const;
+    bool contains(double v) const;
+};
+
+class table_reader {
+public:
+    table_reader(const toml::table& table, std::string file, std::string prefix);
+
+    double number(const std::string& key, range r);
+    std::optional<double> optional_number(const std::string& key, range r);
+    double number_or(const std::string& key, range r, double fallback) {
+        auto v = optional_number(key, r);
+        return v ? *v : fallback;
+    }
+    /// A number given either as `<base>_deg` (converted) or `<base>_rad`; `r` is in degrees.
+    std::optional<double> optional_angle(const std::string& base, range r_deg);
+    long long integer(const std::string& key, long long lo, long long hi);
+    std::optional<long long> optional_integer(const std::string& key, long long lo, long long hi);
+    std::string string(const std::string& key);
+    std::optional<std::string> optional_string(const std::string& key);
+    /// A string from a fixed set of choices.
+    std::optional<std::string> optional_choice(const std::string& key,
+                                               const std::vector<std::string>& choices);
+    std::optional<bool> optional_bool(const std::string& key);
+    /// A sub-table; nullopt if absent.
+    std::optional<table_reader> optional_table(const std::string& key);
+    table_reader table(const std::string& key);
+    const toml::array* optional_array(const std::string& key);
+
+    /// Errors for every key not read.
+    void finish() const;
+
+    const std::string& file() const { return file_; }
+    std::string qualified(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+    const toml::table& raw() const { return *table_; }
+    [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+    [[noreturn]] void fail_node(const toml::node& node, const std::string& key,
+                                const std::string& problem) const;
+
+private:
+    const toml::node* get(const std::string& key);
+    const toml::table* table_;
+    std::string file_;
+    std::string prefix_;
+    std::set<std::string> used_;
+};
+
+/// Reads a number from an array element (integer or float), checking finiteness.
+double array_number(const table_reader& r, const toml::node& node, const std::string& key);
+
+}  // namespace ihi::io

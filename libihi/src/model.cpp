@@ -1,0 +1,143 @@
+#include "ihi/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "ihi/error.hpp"
+#include "ihi/units.hpp"
+
+namespace ihi {
+namespace {
+
+[[noreturn]] void bad_option(const char* key, double v, const char* allowed) {
+    throw error(errc::invalid_input, fmt::format("model: {}: {:g} is out of range (allowed: {})", key, v, allowed));
+}
+
+void validate_options(const model_options& o) {
+    auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+    if (!in(o.breaking_factor, 0.0, 100.0)) bad_option("options.breaking_factor", o.breaking_factor, "[0, 100]");
+    if (!in(o.in_plane_eccentricity, 0.0, 0.5)) bad_option("options.in_plane_eccentricity", o.in_plane_eccentricity, "[0, 0.5]");
+    if (!in(o.cusp_coefficient, 0.0, 100.0) || o.cusp_coefficient <= 0) bad_option("options.cusp_coefficient", o.cusp_coefficient, "(0, 100]");
+    if (!in(o.cusp_angle, 0.01, units::pi)) bad_option("options.cusp_angle", o.cusp_angle, "[0.01, pi] rad");
+    if (!in(o.cusp_duty_factor, 0.0, 1.0)) bad_option("options.cusp_duty_factor", o.cusp_duty_factor, "[0, 1] (0 = automatic)");
+    if (!in(o.breaking_length_coeff, 1e-3, 10.0)) bad_option("options.breaking_length_coeff", o.breaking_length_coeff, "[0.001, 10]");
+    if (!in(o.breaking_length_speed_coeff, -100.0, 100.0)) bad_option("options.breaking_length_speed_coeff", o.breaking_length_speed_coeff, "[-100, 100] s/m");
+    if (!in(o.min_breaking_length_factor, 1e-3, 1.0)) bad_option("options.min_breaking_length_factor", o.min_breaking_length_factor, "[0.001, 1]");
+    if (!in(o.drag_coefficient, 0.0, 10.0)) bad_option("options.drag_coefficient", o.drag_coefficient, "[0, 10]");
+    if (!in(o.added_mass_factor, 0.0, 2.0)) bad_option("options.added_mass_factor", o.added_mass_factor, "[0, 2]");
+    if (!in(o.bottom_length_fraction, 0.0, 1.0)) bad_option("options.bottom_length_fraction", o.bottom_length_fraction, "[0, 1]");
+    if (o.segments_per_side < 4 || o.segments_per_side > 4000) bad_option("options.segments_per_side", o.segments_per_side, "[4, 4000]");
+    if (!in(o.channel_update_distance, 0.0, 10.0)) bad_option("options.channel_update_distance", o.channel_update_distance, "[0, 10] segment lengths");
+    if (!in(o.contact_tolerance, 1e-9, 0.1)) bad_option("options.contact_tolerance", o.contact_tolerance, "[1e-9, 0.1] segment lengths");
+    if (!in(o.channel_simplify, 0.0, 1.0)) bad_option("options.channel_simplify", o.channel_simplify, "[0, 1] contact tolerances");
+}
+
+// Resamples one side (stem to stern) into n segments. Corners (the ends and nodes where the
+// direction turns by more than 15 deg) are kept; each stretch between corners gets segments in
+// proportion to its length, equally spaced in arc length, psi interpolated linearly.
+std::vector<hull_node> resample(const std::vector<hull_node>& in, int n) {
+    const std::size_t m = in.size();
+    std::vector<double> arc(m, 0.0);
+    for (std::size_t i = 1; i < m; ++i) arc[i] = arc[i - 1] + std::hypot(in[i].x - in[i - 1].x, in[i].y - in[i - 1].y);
+    std::vector<std::size_t> corners{0};
+    for (std::size_t i = 1; i + 1 < m; ++i) {
+        const double ax = in[i].x - in[i - 1].x, ay = in[i].y - in[i - 1].y;
+        const double bx = in[i + 1].x - in[i].x, by = in[i + 1].y - in[i].y;
+        const double turn = std::atan2(std::abs(ax * by - ay * bx), ax * bx + ay * by);
+        if (turn > units::deg_to_rad(15.0)) corners.push_back(i);
+    }
+    corners.push_back(m - 1);
+    const std::size_t stretches = corners.size() - 1;
+    if (static_cast<std::size_t>(n) < stretches)
+        throw error(errc::invalid_input, fmt::format("model: options.segments_per_side: {} is less than the {} corner-to-corner stretches of the waterline", n, stretches));
+    // Largest-remainder allocation, at least one segment per stretch.
+    std::vector<int> count(stretches, 1);
+    int left = n - static_cast<int>(stretches);
+    std::vector<std::pair<double, std::size_t>> rem;
+    const double total = arc.back();
+    for (std::size_t k = 0; k < stretches; ++k) {
+        const double ideal = n * (arc[corners[k + 1]] - arc[corners[k]]) / total - 1.0;
+        const int extra = std::max(0, std::min(left, static_cast<int>(std::floor(ideal))));
+        count[k] += extra;
+        left -= extra;
+        rem.push_back({ideal - std::floor(ideal), k});
+    }
+    std::stable_sort(rem.begin(), rem.end(), [](auto& a, auto& b) { return a.first > b.first; });
+    for (std::size_t j = 0; left > 0; j = (j + 1) % stretches, --left) ++count[rem[j].second];
+
+    auto at_arc = [&](double s) {
+        std::size_t i = static_cast<std::size_t>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
+        i = std::clamp<std::size_t>(i, 1, m - 1);
+        const double seg = arc[i] - arc[i - 1];
+        const double w = seg > 0 ? std::clamp((s - arc[i - 1]) / seg, 0.0, 1.0) : 0.0;
+        return hull_node{in[i - 1].x + w * (in[i].x - in[i - 1].x), in[i - 1].y + w * (in[i].y - in[i - 1].y),
+                         in[i - 1].psi + w * (in[i].psi - in[i - 1].psi)};
+    };
+    std::vector<hull_node> out{in.front()};
+    for (std::size_t k = 0; k < stretches; ++k) {
+        const double s0 = arc[corners[k]], s1 = arc[corners[k + 1]];
+        for (int j = 1; j < count[k]; ++j) out.push_back(at_arc(s0 + (s1 - s0) * j / count[k]));
+        out.push_back(in[corners[k + 1]]);
+    }
+    return out;
+}
+
+hull_segment make_segment(const hull_node& a, const hull_node& b, int side) {
+    hull_segment s;
+    s.p1 = {a.x, a.y};
+    s.p2 = {b.x, b.y};
+    s.psi1 = a.psi;
+    s.psi2 = b.psi;
+    s.length = std::hypot(b.x - a.x, b.y - a.y);
+    s.tangent = {(b.x - a.x) / s.length, (b.y - a.y) / s.length};
+    s.normal = {s.tangent.y, -s.tangent.x};  // outward for a counter-clockwise polygon
+    s.side = side;
+    return s;
+}
+
+}  // namespace
+
+model::model(model_def def) : def_(std::move(def)) {
+    const int n = def_.options.segments_per_side;
+    const std::vector<hull_node> stbd = resample(def_.hull.starboard, n);
+    std::vector<hull_node> port;
+    if (def_.hull.port.empty()) {
+        for (const auto& q : stbd) port.push_back({q.x, -q.y, q.psi});
+    } else {
+        port = resample(def_.hull.port, n);
+    }
+    // Starboard stem -> stern, then port stern -> stem: a counter-clockwise polygon.
+    for (std::size_t i = 0; i + 1 < stbd.size(); ++i) segments_.push_back(make_segment(stbd[i], stbd[i + 1], +1));
+    for (std::size_t i = port.size() - 1; i > 0; --i) segments_.push_back(make_segment(port[i], port[i - 1], -1));
+    for (const auto& s : segments_) waterline_.push_back(s.p1);
+    double total = 0.0;
+    x_fore_ = x_aft_ = waterline_[0].x;
+    for (const auto& s : segments_) {
+        total += s.length;
+        max_beam_ = std::max(max_beam_, 2.0 * std::abs(s.p1.y));
+        x_fore_ = std::max(x_fore_, s.p1.x);
+        x_aft_ = std::min(x_aft_, s.p1.x);
+    }
+    mean_segment_length_ = total / static_cast<double>(segments_.size());
+    stem_psi_ = stbd.front().psi;
+    stern_psi_ = stbd.back().psi;
+}
+
+std::shared_ptr<const model> make_model(model_def def) {
+    validate_hull(def.hull);
+    validate_ice(def.ice);
+    validate_options(def.options);
+    if (!std::isfinite(def.dt) || def.dt <= 0.0 || def.dt > 10.0)
+        throw error(errc::invalid_input, fmt::format("model: simulation.dt: {:g} s is out of range (allowed: (0, 10] s)", def.dt));
+    const auto& c = def.initial_channel;
+    if (!std::isfinite(c.edge_gap) || c.edge_gap < 0.0) throw error(errc::invalid_input, "model: channel.edge_gap_m: must be >= 0");
+    if (!std::isfinite(c.dock_length) || c.dock_length < 0.0) throw error(errc::invalid_input, "model: channel.dock_length_m: must be >= 0");
+    if (!std::isfinite(c.open_water_extent) || c.open_water_extent < 1.0 || c.open_water_extent > 100.0)
+        throw error(errc::invalid_input, "model: channel.open_water_extent: must be in [1, 100] ship lengths");
+    def.ice = complete_ice(def.ice);
+    return std::make_shared<const model>(std::move(def));
+}
+
+}  // namespace ihi

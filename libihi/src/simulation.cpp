@@ -1,0 +1,342 @@
+// The step pipeline (DESIGN.md §4): one readable function, one line per stage.
+#include "ihi/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "forces/modules.hpp"
+#include "geometry/channel.hpp"
+#include "geometry/contact.hpp"
+#include "ihi/error.hpp"
+#include "ihi/units.hpp"
+
+namespace ihi {
+namespace {
+
+vec2 to_earth(const pose& q, const vec2& b) {
+    const double c = std::cos(q.psi), s = std::sin(q.psi);
+    return {q.x + c * b.x - s * b.y, q.y + s * b.x + c * b.y};
+}
+
+// Velocity of a hull point at body position p: (u - r y, v + r x) (physics.md §1.3).
+vec2 point_velocity(const twist& nu, const vec2& p) { return {nu.u - nu.r * p.y, nu.v + nu.r * p.x}; }
+
+bool finite(const generalized_force& f) { return std::isfinite(f.X) && std::isfinite(f.Y) && std::isfinite(f.N); }
+
+generalized_force moment_about_cg(const vec2& at, const vec2& F) { return {F.x, F.y, at.x * F.y - at.y * F.x}; }
+
+// Slant height of the crushed face for a horizontal penetration d (physics.md §2.3a).
+double slant_height(double d, double psi, double h) {
+    const double s = std::sin(psi), c = std::cos(psi);
+    return d * s <= h * c ? d / c : h / s;
+}
+
+// The bottom area reached by submerged ice, for travel ahead or astern (physics.md §5.3).
+struct bottom_patch {
+    double x_centre = 0.0;  // [m] body frame
+    double length = 0.0;    // [m]
+};
+
+bottom_patch make_bottom(const model& m, bool ahead) {
+    const hull_def& h = m.def().hull;
+    const auto& segs = m.segments();
+    // Buttock angle at the leading end: tan(phi) = tan(psi) sin(alpha) with the end segment's
+    // waterline angle (the transom's alpha is 90 deg).
+    const hull_segment& end = ahead ? segs.front() : segs[segs.size() / 2 - 1];
+    const double alpha = std::atan2(std::abs(end.tangent.y), std::abs(end.tangent.x));
+    const double psi = ahead ? m.stem_psi() : m.stern_psi();
+    const double tan_phi = std::max(1e-6, std::tan(psi) * std::sin(alpha));
+    const double slope_run = h.draught / tan_phi;
+    bottom_patch b;
+    b.length = std::max(0.0, m.options().bottom_length_fraction * h.length - slope_run);
+    b.x_centre = ahead ? m.x_fore() - slope_run - 0.5 * b.length : m.x_aft() + slope_run + 0.5 * b.length;
+    return b;
+}
+
+}  // namespace
+
+struct simulation::impl {
+    std::shared_ptr<const model> m;
+    std::shared_ptr<const motion> mo;
+    forces::ice_constants ice;
+    geometry::channel_tracker channel;
+    geometry::channel_edges edges;
+    motion_sample state;
+    motion_sample pending;
+    std::int64_t k = 0;
+    std::int64_t updates = 0;
+    bool poisoned = false;
+    force_breakdown f;
+    std::vector<segment_load> loads;
+    contact_summary contact;
+    ring wl_earth;           // waterline at the current pose
+    ring wl_at_update;       // waterline at the last channel absorption
+    double update_distance;  // [m]
+    double tol;              // contact tolerance [m]
+    bottom_patch bottom_ahead, bottom_astern;
+    std::vector<geometry::contact_piece> pieces;
+
+    impl(std::shared_ptr<const model> model_, std::shared_ptr<const motion> motion_, motion_sample initial)
+        : m(std::move(model_)), mo(std::move(motion_)), ice(forces::make_ice_constants(m->ice())),
+          channel(initial_rings(*m, initial), m->options().channel_simplify * m->options().contact_tolerance * m->mean_segment_length(),
+                  m->options().contact_tolerance * m->mean_segment_length()),
+          state(initial), pending(initial) {
+        const auto& o = m->options();
+        update_distance = o.channel_update_distance * m->mean_segment_length();
+        tol = o.contact_tolerance * m->mean_segment_length();
+        loads.resize(m->segments().size());
+        bottom_ahead = make_bottom(*m, true);
+        bottom_astern = make_bottom(*m, false);
+        place_waterline();
+        channel.absorb(wl_earth);
+        wl_at_update = wl_earth;
+        edges = geometry::channel_edges(channel.view());
+    }
+
+    // Open water behind a straight ice edge across the track at the hull's leading end, plus an
+    // optional pre-cut dock (physics.md §2.2), in the earth frame.
+    static std::vector<ring> initial_rings(const model& m, const motion_sample& s) {
+        const auto& c = m.def().initial_channel;
+        const bool ahead = s.velocity.u >= 0.0;
+        const double L = m.def().hull.length, W = c.open_water_extent * L;
+        const double dir = ahead ? 1.0 : -1.0;
+        const double x_edge = (ahead ? m.x_fore() : m.x_aft()) + dir * c.edge_gap;
+        auto box = [&](double xa, double xb, double ya, double yb) {
+            ring r{{xa, ya}, {xb, ya}, {xb, yb}, {xa, yb}};
+            for (auto& v : r) v = to_earth(s.pose, v);
+            if (geometry::signed_area(r) < 0) std::reverse(r.begin(), r.end());
+            return r;
+        };
+        // Open water from the edge back past the trailing end of the hull by `W`.
+        const double x_back = (ahead ? m.x_aft() : m.x_fore()) - dir * W;
+        std::vector<ring> out{box(std::min(x_edge, x_back), std::max(x_edge, x_back), -W, W)};
+        if (c.dock_length > 0.0) {
+            const double half = 0.5 * m.max_beam();
+            out.push_back(box(std::min(x_edge, x_edge + dir * c.dock_length), std::max(x_edge, x_edge + dir * c.dock_length), -half, half));
+        }
+        return out;
+    }
+
+    void place_waterline() {
+        const ring& body = m->waterline();
+        wl_earth.resize(body.size());
+        for (std::size_t i = 0; i < body.size(); ++i) wl_earth[i] = to_earth(state.pose, body[i]);
+    }
+
+    [[noreturn]] void fail(const char* stage, const std::string& what) {
+        poisoned = true;
+        throw error(errc::simulation_error, fmt::format("step {} (t = {:g} s): {}: {}", k, k * m->dt(), stage, what));
+    }
+
+    // Stage 1: inputs.
+    void check_state(const motion_sample& s) {
+        const double v[] = {s.pose.x, s.pose.y, s.pose.psi, s.velocity.u, s.velocity.v, s.velocity.r};
+        for (double x : v)
+            if (!std::isfinite(x)) fail("check inputs", "non-finite pose or velocity");
+    }
+
+    // Stages 3-5: contact geometry, force modules and their sum, for the current pose.
+    void compute_loads() {
+        const model_options& o = m->options();
+        const double h_draught = m->def().hull.draught;
+        const twist& nu = state.velocity;
+        const double ship_speed = std::hypot(nu.u, nu.v);
+        f = {};
+        contact = {};
+        double flux[2] = {0.0, 0.0};  // broken-ice area flux per side [m^2/s]: port, starboard
+        const double cap = 4.0 * m->mean_segment_length();
+        const auto& segs = m->segments();
+        for (std::size_t i = 0; i < segs.size(); ++i) {
+            const hull_segment& sg = segs[i];
+            segment_load& out = loads[i];
+            out = {};
+            const double vn1 = (point_velocity(nu, sg.p1).x * sg.normal.x + point_velocity(nu, sg.p1).y * sg.normal.y);
+            const double vn2 = (point_velocity(nu, sg.p2).x * sg.normal.x + point_velocity(nu, sg.p2).y * sg.normal.y);
+            if (vn1 <= 0.0 && vn2 <= 0.0) continue;  // moving away from (or along) the ice
+            pieces.clear();
+            const std::size_t j = (i + 1) % segs.size();
+            geometry::clip_segment(edges, wl_earth[i], wl_earth[j], tol, cap, pieces);
+            double fn_sum = 0.0, area_h = 0.0, vn_len = 0.0;
+            failure_mode mode = failure_mode::none;
+            double mode_len = 0.0;
+            for (const auto& pc : pieces) {
+                const double ell = (pc.t1 - pc.t0) * sg.length;
+                auto body_at = [&](double t) { return vec2{sg.p1.x + t * (sg.p2.x - sg.p1.x), sg.p1.y + t * (sg.p2.y - sg.p1.y)}; };
+                auto kin_at = [&](double t) {
+                    const vec2 p = body_at(t);
+                    const vec2 v = point_velocity(nu, p);
+                    return forces::point_kinematics{sg.psi1 + t * (sg.psi2 - sg.psi1), v.x * sg.normal.x + v.y * sg.normal.y,
+                                                    v.x * sg.tangent.x + v.y * sg.tangent.y};
+                };
+                const double tm = 0.5 * (pc.t0 + pc.t1);
+                const forces::point_kinematics k0 = kin_at(pc.t0), k1 = kin_at(pc.t1), km = kin_at(tm);
+                const vec2 pm = body_at(tm);
+                const double vn_mean = 0.5 * (std::max(0.0, k0.vn) + std::max(0.0, k1.vn));
+                if (vn_mean <= 0.0) continue;
+                // Breaking: trapezoidal mean of the end-point line loads (physics.md §3.9).
+                const forces::breaking_density b0 = forces::breaking_line_load(ice, o, k0);
+                const forces::breaking_density b1 = forces::breaking_line_load(ice, o, k1);
+                const forces::breaking_density bm = forces::breaking_line_load(ice, o, km);
+                const failure_mode piece_mode = bm.mode != failure_mode::none ? bm.mode : (b0.mode != failure_mode::none ? b0.mode : b1.mode);
+                const double fn_bk = 0.5 * (b0.n + b1.n) * ell;
+                // Clearing (physics.md §4), same quadrature.
+                const double fn_cl = 0.5 * (forces::clearing_line_load(ice, o, k0, b0.mode, ship_speed) +
+                                            forces::clearing_line_load(ice, o, k1, b1.mode, ship_speed)) * ell;
+                const forces::point_kinematics kd{km.psi, std::max(km.vn, 0.0), km.vtau};
+                if (o.breaking) {
+                    const vec2 F = forces::contact_force(fn_bk, ice.mu, kd, sg.normal, sg.tangent);
+                    out.breaking += moment_about_cg(pm, F);
+                    fn_sum += fn_bk;
+                }
+                if (o.clearing) {
+                    const vec2 F = forces::contact_force(fn_cl, ice.mu, kd, sg.normal, sg.tangent);
+                    out.clearing += moment_about_cg(pm, F);
+                }
+                if (o.buoyancy) {
+                    // Strip panel below the breaking piece, from the waterline (or from the depth
+                    // the turning stage already accounts for) down to the bottom.
+                    double depth = h_draught;
+                    if (o.double_counting == double_counting_rule::delay_coverage)
+                        depth = std::max(0.0, h_draught - forces::breaking_length(ice, o, kd.vn) * std::sin(km.psi));
+                    const double area = ell * depth / std::sin(km.psi);
+                    const vec2 F = forces::panel_buoyancy_force(ice, area, km.psi, sg.normal, point_velocity(nu, pm));
+                    out.buoyancy += moment_about_cg(pm, F);
+                }
+                flux[pm.y >= 0.0 ? 1 : 0] += ell * vn_mean;
+                // Contact geometry for the record (physics.md §2.3a).
+                const double pen = (pc.d0 + 4.0 * pc.dm + pc.d1) / 6.0;
+                area_h += pen * ell;
+                out.contact_length += ell;
+                out.contact_area += ell * slant_height(pen, km.psi, ice.h);
+                vn_len += vn_mean * ell;
+                if (ell > mode_len) {
+                    mode_len = ell;
+                    mode = piece_mode;
+                }
+            }
+            if (out.contact_length <= 0.0) continue;
+            out.penetration = area_h / out.contact_length;
+            out.normal_speed = vn_len / out.contact_length;
+            out.mode = mode;
+            out.breaking_normal_force = fn_sum;
+            contact.n_contact += 1;
+            contact.contact_length += out.contact_length;
+            if (mode == failure_mode::crushing) ++contact.n_crushing;
+            if (mode == failure_mode::bending) ++contact.n_bending;
+            if (mode == failure_mode::shear) ++contact.n_shear;
+            f.breaking += out.breaking;
+            f.clearing += out.clearing;
+            f.buoyancy += out.buoyancy;
+        }
+        if (o.buoyancy) add_bottom(flux);
+        if (o.buoyancy && o.buoyancy_speed == speed_factor::lindqvist) {
+            const double k = 1.0 + 9.4 * ship_speed / std::sqrt(units::g * m->def().hull.length);
+            f.buoyancy = {f.buoyancy.X * k, f.buoyancy.Y * k, f.buoyancy.N * k};
+        }
+        f.total = f.breaking + f.clearing + f.buoyancy;
+    }
+
+    // Bottom friction under the submerged broken ice, each half weighted by its coverage.
+    void add_bottom(const double flux[2]) {
+        const model_options& o = m->options();
+        const twist& nu = state.velocity;
+        const bottom_patch& b = nu.u >= 0.0 ? bottom_ahead : bottom_astern;
+        if (b.length <= 0.0) return;
+        const double half_beam = 0.5 * m->max_beam();
+        const double half_area = half_beam * b.length;
+        for (int side = 0; side < 2; ++side) {
+            if (flux[side] <= 0.0) continue;
+            const double sign = side == 1 ? 1.0 : -1.0;
+            const vec2 at{b.x_centre, sign * 0.5 * half_beam};
+            double cover = 1.0;
+            if (o.coverage == coverage_rule::flux_ratio) {
+                const double passing = half_beam * std::abs(nu.u);  // bottom area flux [m^2/s]
+                cover = passing > 0.0 ? std::min(1.0, flux[side] / passing) : 1.0;
+            }
+            const vec2 v = point_velocity(nu, at);
+            const double speed = std::hypot(v.x, v.y);
+            if (speed <= 0.0) continue;
+            // Bottom panel: horizontal normal part zero; friction only, -mu p_b A v/|v|.
+            const double F = ice.mu * ice.pb * cover * half_area;
+            const generalized_force g = moment_about_cg(at, {-F * v.x / speed, -F * v.y / speed});
+            f.buoyancy += g;
+        }
+    }
+
+    // Stage 7: channel update once the hull has moved far enough.
+    void update_channel() {
+        double moved = 0.0;
+        for (std::size_t i = 0; i < wl_earth.size(); ++i)
+            moved = std::max(moved, std::hypot(wl_earth[i].x - wl_at_update[i].x, wl_earth[i].y - wl_at_update[i].y));
+        if (moved < update_distance || moved == 0.0) return;
+        channel.absorb(wl_earth);
+        wl_at_update = wl_earth;
+        edges = geometry::channel_edges(channel.view());
+        ++updates;
+    }
+
+    void step() {
+        if (poisoned) throw error(errc::illegal_state, "step(): the simulation failed earlier and refuses further steps");
+        const std::int64_t next = k + 1;
+        const motion_sample s = mo ? mo->sample(static_cast<double>(next) * m->dt()) : pending;
+        k = next;
+        // 1. check inputs
+        check_state(s);
+        // 2. kinematics: new pose, waterline in the earth frame
+        state = s;
+        place_waterline();
+        // 3-5. contact against the channel of the previous step, force modules, sum
+        try {
+            compute_loads();
+        } catch (const error& e) {
+            poisoned = true;
+            throw error(e.code(), fmt::format("step {}: forces: {}", k, e.what()));
+        }
+        // 6. (free manoeuvres integrate here)
+        // 7. channel update
+        try {
+            update_channel();
+        } catch (const error& e) {
+            fail("channel update", e.what());
+        }
+        // 8. check outputs
+        if (!finite(f.total) || !finite(f.breaking) || !finite(f.clearing) || !finite(f.buoyancy))
+            fail("check outputs", "non-finite ice load");
+    }
+};
+
+simulation::simulation(std::shared_ptr<const model> m, std::shared_ptr<const motion> mo) {
+    if (!m) throw error(errc::invalid_input, "simulation: null model");
+    if (!mo) throw error(errc::invalid_input, "simulation: null motion");
+    const motion_sample s0 = mo->sample(0.0);
+    impl_ = std::make_unique<impl>(std::move(m), std::move(mo), s0);
+}
+
+simulation::simulation(std::shared_ptr<const model> m, motion_sample initial) {
+    if (!m) throw error(errc::invalid_input, "simulation: null model");
+    impl_ = std::make_unique<impl>(std::move(m), nullptr, initial);
+}
+
+simulation::~simulation() = default;
+simulation::simulation(simulation&&) noexcept = default;
+simulation& simulation::operator=(simulation&&) noexcept = default;
+
+void simulation::step() { impl_->step(); }
+void simulation::set_ship_state(const motion_sample& s) {
+    if (impl_->mo) throw error(errc::illegal_state, "set_ship_state(): this simulation follows a prescribed motion");
+    impl_->pending = s;
+}
+std::int64_t simulation::step_index() const noexcept { return impl_->k; }
+double simulation::time() const noexcept { return static_cast<double>(impl_->k) * impl_->m->dt(); }
+const motion_sample& simulation::state() const noexcept { return impl_->state; }
+const force_breakdown& simulation::forces() const noexcept { return impl_->f; }
+const std::vector<segment_load>& simulation::segment_loads() const noexcept { return impl_->loads; }
+const contact_summary& simulation::contact() const noexcept { return impl_->contact; }
+std::vector<polygon_with_holes> simulation::channel() const { return impl_->channel.view(); }
+double simulation::channel_area() const { return impl_->channel.area(); }
+std::int64_t simulation::channel_updates() const noexcept { return impl_->updates; }
+const model& simulation::get_model() const noexcept { return *impl_->m; }
+
+}  // namespace ihi

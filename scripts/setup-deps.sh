@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs ihi's build dependencies from Debian packages. Idempotent: quiet and fast when all is present.
+set -euo pipefail
+PKGS=(build-essential cmake g++ pkg-config
+      libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
+      libgtest-dev libgmock-dev libbenchmark-dev
+      libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "ihi setup: installing ${missing[*]}" >&2
+SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,36 @@
+find_package(GTest CONFIG REQUIRED)
+find_package(CGAL CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+include(GoogleTest)
+
+# Tests reach internals through libihi/src (DESIGN.md §7: the tree mirrors libihi/src).
+function(ihi_add_test_executable name label)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/libihi/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ihi::ihi GTest::gtest_main fmt::fmt)
+  target_compile_definitions(${name} PRIVATE
+    IHI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    IHI_CLI_PATH="$<TARGET_FILE:ihi_cli>")
+  ihi_enable_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ihi_add_test_executable(ihi_unit_tests unit
+  forces/ice_mechanics_test.cpp
+  forces/breaking_test.cpp
+  forces/clearing_test.cpp
+  forces/buoyancy_test.cpp
+  forces/lindqvist_test.cpp
+  geometry/contact_test.cpp
+  geometry/channel_test.cpp
+  motion/prescribed_test.cpp
+  hull_test.cpp
+  io/input_errors_test.cpp
+)
+ihi_add_test_executable(ihi_integration_tests integration
+  simulation_test.cpp
+  scaling_test.cpp
+  convergence_test.cpp
+  cli_test.cpp
+)
+add_dependencies(ihi_integration_tests ihi_cli)

@@ -1,0 +1,71 @@
+// The ihi executable: exit codes, one-line errors, nothing left behind on failure.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+struct result {
+    int code;
+    std::string output;
+};
+result run(const std::string& args) {
+    const std::string cmd = std::string(IHI_CLI_PATH) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    const int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+}  // namespace
+
+TEST(Cli, BadInputExitsTwoWithOneLineAndNoOutput) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_bad";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path scen = dir / "bad.toml";
+    std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
+                        << "\"\n[ice]\nthickness = -1.0\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 40\n"
+                        << "[simulation]\ndt = 0.01\n";
+    const fs::path out = dir / "out";
+    const result r = run("run " + scen.string() + " -o " + out.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_EQ(r.output, "ihi: " + scen.string() + ":4:13: ice.thickness: -1 is out of range (allowed: (0, 5])\n");
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "bad.toml");
+    fs::remove_all(dir);
+}
+
+TEST(Cli, RunWritesTheOutputDirectory) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_run";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path scen = dir / "s.toml";
+    std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
+                        << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 25\n[simulation]\ndt = 0.01\n"
+                        << "[output]\nsteady_from = 20\n";
+    const result r = run("run " + scen.string() + " -o " + (dir / "out").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("total"), std::string::npos);
+    EXPECT_NE(r.output.find("real-time factor"), std::string::npos);
+    for (const char* f : {"timeseries.csv", "summary.json", "waterline_loads.csv", "channel.json", "channel.svg"})
+        EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+    fs::remove_all(dir);
+}
+
+TEST(Cli, HullGenerateAndCheck) {
+    const fs::path out = fs::temp_directory_path() / "ihi_cli_hull.toml";
+    const result g = run("hull generate " + ihi::test::source_path("hulls/terry_fox.params.toml") + " --scale-ratio 21.8 -o " + out.string());
+    EXPECT_EQ(g.code, 0) << g.output;
+    const result c = run("hull check " + out.string());
+    EXPECT_EQ(c.code, 0) << c.output;
+    EXPECT_NE(c.output.find("ok"), std::string::npos);
+    fs::remove(out);
+}

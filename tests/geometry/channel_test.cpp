@@ -1,0 +1,69 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geometry/channel.hpp"
+#include "geometry/contact.hpp"
+#include "ihi/error.hpp"
+
+using namespace ihi;
+using namespace ihi::geometry;
+
+namespace {
+ring square(double x0, double y0, double a) { return {{x0, y0}, {x0 + a, y0}, {x0 + a, y0 + a}, {x0, y0 + a}}; }
+}  // namespace
+
+TEST(Channel, DocumentedOrientationIsCounterClockwiseForCgal) {
+    // CONVENTIONS.md: outer boundaries counter-clockwise in (x, y) numbers. With x north and
+    // y east this ring runs north -> east on the chart, i.e. it LOOKS clockwise on a north-up
+    // map; CGAL's orientation predicate must still call it counter-clockwise.
+    const ring r{{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // (x, y): +x then +y
+    EXPECT_TRUE(is_counterclockwise(r));
+    EXPECT_GT(signed_area(r), 0.0);
+    channel_tracker c({r}, 0.0, 0.0);
+    ASSERT_EQ(c.view().size(), 1u);
+    EXPECT_TRUE(is_counterclockwise(c.view()[0].outer));
+}
+
+TEST(Channel, UnionOfOverlappingSquares) {
+    channel_tracker c({square(0, 0, 1)}, 1e-9, 1e-9);
+    c.absorb(square(0.5, 0.5, 1));
+    // 1 + 1 - 0.25 overlap.
+    EXPECT_NEAR(c.area(), 1.75, 1e-12);
+    ASSERT_EQ(c.view().size(), 1u);
+    EXPECT_EQ(c.view()[0].outer.size(), 8u);
+}
+
+TEST(Channel, RingOfSquaresLeavesAHoleOrientedClockwise) {
+    // Four squares around a centre square form a frame with an island of intact ice.
+    channel_tracker c({square(0, 0, 3)}, 1e-9, 1e-9);
+    // Rebuild as frame: start from the left column and add the others.
+    channel_tracker f({{{0, 0}, {1, 0}, {1, 3}, {0, 3}}}, 1e-9, 1e-9);
+    f.absorb({{2, 0}, {3, 0}, {3, 3}, {2, 3}});
+    f.absorb({{0, 0}, {3, 0}, {3, 1}, {0, 1}});
+    f.absorb({{0, 2}, {3, 2}, {3, 3}, {0, 3}});
+    ASSERT_EQ(f.view().size(), 1u);
+    ASSERT_EQ(f.view()[0].holes.size(), 1u);
+    EXPECT_FALSE(is_counterclockwise(f.view()[0].holes[0]));
+    EXPECT_NEAR(f.area(), 8.0, 1e-12);
+    // The island is intact ice: a point in it is not in the channel.
+    const channel_edges e(f.view());
+    EXPECT_FALSE(e.contains({1.5, 1.5}));
+    EXPECT_TRUE(e.contains({0.5, 1.5}));
+}
+
+TEST(Channel, CollinearVerticesAreMergedAndCopiesAreIndependent) {
+    channel_tracker c({square(0, 0, 1)}, 1e-9, 1e-9);
+    c.absorb(square(1, 0, 1));  // shares an edge: result is a 2 x 1 rectangle
+    EXPECT_EQ(c.vertex_count(), 4u);
+    channel_tracker copy = c;
+    copy.absorb(square(2, 0, 1));
+    EXPECT_NEAR(c.area(), 2.0, 1e-12);
+    EXPECT_NEAR(copy.area(), 3.0, 1e-12);
+}
+
+TEST(Channel, NonSimpleWaterlineIsAGeometryError) {
+    channel_tracker c({square(0, 0, 1)}, 0.0, 0.0);
+    const ring bowtie{{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+    EXPECT_THROW(c.absorb(bowtie), ihi::error);
+}

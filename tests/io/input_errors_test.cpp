@@ -1,0 +1,134 @@
+// Bad input: each case must give one line naming the file, line and key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ihi/ihi.hpp"
+#include "support.hpp"
+
+using namespace ihi;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* good_scenario = R"([ship]
+hull = "HULL"
+[ice]
+thickness = 0.040
+flexural_strength = 31.5e3
+[manoeuvre]
+type = "straight"
+speed = 0.3
+duration = 40.0
+[simulation]
+dt = 0.01
+)";
+
+std::string write_temp(const std::string& name, const std::string& content) {
+    const fs::path p = fs::temp_directory_path() / name;
+    std::ofstream(p) << content;
+    return p.string();
+}
+
+std::string with_hull(std::string s) {
+    const std::string hull = test::source_path("hulls/terry_fox_model.toml");
+    s.replace(s.find("HULL"), 4, hull);
+    return s;
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+    const auto i = s.find(from);
+    EXPECT_NE(i, std::string::npos) << from;
+    if (i != std::string::npos) s.replace(i, from.size(), to);
+    return s;
+}
+
+struct bad_case {
+    const char* what;
+    std::string content;
+    std::string expect;  // substring of the message after "FILE:"
+};
+
+}  // namespace
+
+TEST(InputErrors, GoodScenarioLoads) {
+    const std::string p = write_temp("ihi_good.toml", with_hull(good_scenario));
+    EXPECT_NO_THROW(load_scenario(p));
+}
+
+TEST(InputErrors, ScenarioCasesNameFileLineAndKey) {
+    const std::string g = with_hull(good_scenario);
+    const std::vector<bad_case> cases{
+        {"missing key", replace(g, "duration = 40.0\n", ""), ":6:1: manoeuvre.duration: missing required key"},
+        {"unknown key", replace(g, "thickness = 0.040", "thicknes = 0.040"), ":4:1: ice.thicknes: unknown key"},
+        {"negative thickness", replace(g, "thickness = 0.040", "thickness = -0.040"), ":4:13: ice.thickness: -0.04 is out of range (allowed: (0, 5])"},
+        {"nan", replace(g, "flexural_strength = 31.5e3", "flexural_strength = nan"), ":5:21: ice.flexural_strength: not a finite number"},
+        {"wrong type", replace(g, "speed = 0.3", "speed = \"fast\""), ":8:9: manoeuvre.speed: expected a number"},
+        {"bad choice", replace(g, "type = \"straight\"", "type = \"zigzag\""), ":7:8: manoeuvre.type: 'zigzag' is not a valid choice (allowed: straight, backing)"},
+        {"missing table", replace(g, "[simulation]\ndt = 0.01\n", ""), ":1:1: simulation: missing required table"},
+        {"dt too large", replace(g, "dt = 0.01", "dt = 1.0"), ":10:1: simulation.dt: dt = 1 s moves the hull"},
+        {"no steady window", replace(g, "duration = 40.0", "duration = 5.0"), ":6:1: manoeuvre.duration: 5 s leaves no steady window"},
+        {"syntax", replace(g, "dt = 0.01", "dt = = 0.01"), ":11:6: syntax"},
+        {"unknown option", g + "[options]\nsegmnets_per_side = 50\n", ":13:1: options.segmnets_per_side: unknown key"},
+        {"speed twice", replace(g, "speed = 0.3", "speed = 0.3\nspeed_kn = 1.0"), ":9:12: manoeuvre.speed_kn: speed given twice"},
+        {"density above water", replace(g, "flexural_strength = 31.5e3", "flexural_strength = 31.5e3\ndensity = 1000.0"), ":6:11: ice.density: 1000 is out of range (allowed: [700, 1000))"},
+        {"hull missing", replace(g, test::source_path("hulls/terry_fox_model.toml"), "nope.toml"), ":2:8: ship.hull: file not found"},
+    };
+    int i = 0;
+    for (const auto& c : cases) {
+        const std::string p = write_temp("ihi_bad_" + std::to_string(i++) + ".toml", c.content);
+        try {
+            load_scenario(p);
+            ADD_FAILURE() << c.what << ": no error";
+        } catch (const error& e) {
+            const std::string msg = e.what();
+            EXPECT_EQ(e.code(), errc::invalid_input) << c.what;
+            EXPECT_EQ(msg.rfind(p + ":", 0), 0u) << c.what << ": " << msg;
+            EXPECT_NE(msg.find(c.expect), std::string::npos) << c.what << ": " << msg;
+            EXPECT_EQ(msg.find('\n'), std::string::npos) << c.what << ": one line";
+        }
+    }
+}
+
+TEST(InputErrors, HullCasesNameFileLineAndKey) {
+    const std::string hull = R"(name = "box"
+[particulars]
+length_m = 4.0
+beam_m = 1.0
+draught_m = 0.4
+[mass]
+mass_kg = 1000
+yaw_inertia_kgm2 = 1000
+[waterline]
+starboard = [
+  [2.0, 0.0, 40],
+  [1.0, 0.5, 80],
+  [-2.0, 0.5, 80],
+  [-2.0, 0.0, 40],
+]
+)";
+    EXPECT_NO_THROW(load_hull(write_temp("ihi_hull_ok.toml", hull)));
+    const std::vector<bad_case> cases{
+        {"non-simple", replace(hull, "[1.0, 0.5, 80]", "[1.0, 0.5, 80],\n  [-2.5, -0.3, 80]"), "waterline.starboard[3]: y = -0.3 m is on the wrong side"},
+        {"self-crossing", replace(hull, "[-2.0, 0.5, 80],", "[-2.0, 0.5, 80],\n  [1.5, 0.45, 80],"), ":9:1: waterline: the closed waterline is not a simple polygon"},
+        {"angle out of range", replace(hull, "[1.0, 0.5, 80]", "[1.0, 0.5, 95]"), ":12:14: waterline.starboard[2]: angle 95 deg is out of range (allowed: [1, 90] deg)"},
+        {"zero-length", replace(hull, "[1.0, 0.5, 80],", "[1.0, 0.5, 80],\n  [1.0, 0.5, 80],"), ":13:3: waterline.starboard[3]: coincides with the previous node"},
+        {"negative mass", replace(hull, "mass_kg = 1000", "mass_kg = -5"), ":7:11: mass.mass_kg: -5 is out of range (allowed: (0, 1e+10])"},
+        {"stem off centreline", replace(hull, "[2.0, 0.0, 40]", "[2.0, 0.1, 40]"), "waterline.starboard: node 1 (the stem) has y = 0.1 m"},
+        {"unknown key", replace(hull, "draught_m = 0.4", "draft_m = 0.4"), ":2:1: particulars.draught_m: missing required key (allowed: (0, 50]); found unknown key 'draft_m' at line 5"},
+        {"beam mismatch", replace(hull, "beam_m = 1.0", "beam_m = 2.0"), "particulars.beam_m: 2 m disagrees with the waterline's beam 1 m"},
+    };
+    int i = 0;
+    for (const auto& c : cases) {
+        const std::string p = write_temp("ihi_badhull_" + std::to_string(i++) + ".toml", c.content);
+        try {
+            load_hull(p);
+            ADD_FAILURE() << c.what << ": no error";
+        } catch (const error& e) {
+            const std::string msg = e.what();
+            EXPECT_EQ(msg.rfind(p + ":", 0), 0u) << c.what << ": " << msg;
+            EXPECT_NE(msg.find(c.expect), std::string::npos) << c.what << ": " << msg;
+        }
+    }
+}

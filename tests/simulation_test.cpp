@@ -1,0 +1,177 @@
+// End-to-end runs of the step pipeline: invariants of the IHI model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "ihi/ihi.hpp"
+#include "support.hpp"
+
+using namespace ihi;
+namespace fs = std::filesystem;
+
+TEST(Simulation, NoIceGivesExactlyZeroLoads) {
+    // The ice edge is 100 m ahead and the run covers 12 m: the hull never meets intact ice.
+    scenario s = test::straight_scenario(0.3, 40.0, 10.0);
+    s.model.initial_channel.edge_gap = 100.0;
+    const run_result r = run_scenario(s);
+    EXPECT_EQ(r.total.X.mean, 0.0);
+    EXPECT_EQ(r.total.Y.mean, 0.0);
+    EXPECT_EQ(r.total.N.mean, 0.0);
+    EXPECT_EQ(r.total.X.std, 0.0);
+}
+
+TEST(Simulation, DisabledModuleContributesExactlyZero) {
+    scenario s = test::straight_scenario(0.3, 30.0, 15.0);
+    const run_result all = run_scenario(s);
+    EXPECT_LT(all.breaking.X.mean, 0.0);
+    EXPECT_LT(all.clearing.X.mean, 0.0);
+    EXPECT_LT(all.buoyancy.X.mean, 0.0);
+    for (int which = 0; which < 3; ++which) {
+        scenario t = s;
+        t.model.options.breaking = which != 0;
+        t.model.options.clearing = which != 1;
+        t.model.options.buoyancy = which != 2;
+        const run_result r = run_scenario(t);
+        const force_stats& off = which == 0 ? r.breaking : which == 1 ? r.clearing : r.buoyancy;
+        EXPECT_EQ(off.X.mean, 0.0);
+        EXPECT_EQ(off.Y.mean, 0.0);
+        EXPECT_EQ(off.N.mean, 0.0);
+        EXPECT_EQ(off.X.std, 0.0);
+        // The other modules are unchanged (the modules are independent given the contact).
+        if (which != 0) {
+            EXPECT_EQ(r.breaking.X.mean, all.breaking.X.mean);
+        }
+        if (which != 1) {
+            EXPECT_EQ(r.clearing.X.mean, all.clearing.X.mean);
+        }
+        if (which != 2) {
+            EXPECT_EQ(r.buoyancy.X.mean, all.buoyancy.X.mean);
+        }
+        EXPECT_NEAR(r.total.X.mean, r.breaking.X.mean + r.clearing.X.mean + r.buoyancy.X.mean, 1e-9);
+    }
+}
+
+TEST(Simulation, SymmetricHullStraightAheadHasNoSwayOrYaw) {
+    const run_result r = run_scenario(test::straight_scenario(0.3, 40.0, 20.0));
+    const double X = std::abs(r.total.X.mean);
+    const double L = 3.7615;
+    EXPECT_GT(X, 1.0);
+    EXPECT_LT(std::abs(r.total.Y.mean), 0.01 * X);
+    EXPECT_LT(std::abs(r.total.N.mean), 0.01 * X * L);
+    // Stronger: symmetric geometry gives Y, N at round-off level.
+    EXPECT_LT(std::abs(r.total.Y.mean), 1e-9 * X);
+    // The channel is exactly one waterline beam wide.
+    EXPECT_NEAR(r.channel_width_mean, 0.8027523, 1e-4);
+}
+
+TEST(Simulation, StraightAheadPerSegmentLoadsAreBendingAtTheBow) {
+    auto m = make_model(test::straight_scenario().model);
+    simulation sim(m, make_straight(0.3));
+    for (int k = 0; k < 1500; ++k) sim.step();
+    const auto& c = sim.contact();
+    EXPECT_GT(c.n_contact, 10);
+    EXPECT_EQ(c.n_bending, c.n_contact);  // the flared bow breaks in bending throughout
+    // Only forward of the parallel midbody is in contact.
+    for (std::size_t i = 0; i < sim.segment_loads().size(); ++i)
+        if (sim.segment_loads()[i].contact_length > 0) {
+            EXPECT_GT(m->segments()[i].p1.x + m->segments()[i].p2.x, 0.0);
+        }
+    EXPECT_LT(sim.forces().total.X, 0.0);
+}
+
+TEST(Simulation, BackingBreaksWithTheSternAndResistsAstern) {
+    scenario s = test::straight_scenario(0.2, 50.0, 30.0);
+    s.manoeuvre = make_backing(0.2);
+    const run_result r = run_scenario(s);
+    // Moving astern, the ice load points forward (X > 0).
+    EXPECT_GT(r.total.X.mean, 1.0);
+    EXPECT_GT(r.breaking.X.mean, 0.0);
+    EXPECT_LT(std::abs(r.total.Y.mean), 1e-6 * r.total.X.mean);
+    auto m = make_model(s.model);
+    simulation sim(m, s.manoeuvre);
+    for (int k = 0; k < 3000; ++k) sim.step();
+    for (std::size_t i = 0; i < sim.segment_loads().size(); ++i)
+        if (sim.segment_loads()[i].contact_length > 0) {
+            EXPECT_LT(m->segments()[i].p1.x + m->segments()[i].p2.x, 0.0);
+        }
+}
+
+TEST(Simulation, HostDrivenModeMatchesPrescribedMotion) {
+    // Mode 2: the host sets the pose each step; same loads as the prescribed straight run.
+    const scenario s = test::straight_scenario();
+    auto m = make_model(s.model);
+    simulation a(m, s.manoeuvre);
+    simulation b(m, s.manoeuvre->sample(0.0));
+    for (int k = 1; k <= 800; ++k) {
+        a.step();
+        b.set_ship_state(s.manoeuvre->sample(k * m->dt()));
+        b.step();
+        ASSERT_EQ(a.forces().total.X, b.forces().total.X) << k;
+    }
+}
+
+TEST(Simulation, NonFiniteStateIsASimulationErrorAndPoisons) {
+    const scenario s = test::straight_scenario();
+    auto m = make_model(s.model);
+    simulation sim(m, motion_sample{});
+    motion_sample bad;
+    bad.pose.x = std::nan("");
+    sim.set_ship_state(bad);
+    try {
+        sim.step();
+        FAIL() << "no error";
+    } catch (const error& e) {
+        EXPECT_EQ(e.code(), errc::simulation_error);
+        EXPECT_NE(std::string(e.what()).find("step 1"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("check inputs"), std::string::npos) << e.what();
+    }
+    sim.set_ship_state(motion_sample{});
+    try {
+        sim.step();
+        FAIL() << "no error";
+    } catch (const error& e) {
+        EXPECT_EQ(e.code(), errc::illegal_state);
+    }
+}
+
+namespace {
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+}  // namespace
+
+TEST(Simulation, SameScenarioTwiceGivesByteIdenticalOutputs) {
+    const scenario s = test::straight_scenario(0.3, 30.0, 15.0);
+    const fs::path base = fs::temp_directory_path() / "ihi_determinism";
+    fs::remove_all(base);
+    run_scenario_to_directory(s, (base / "a").string());
+    run_scenario_to_directory(s, (base / "b").string());
+    for (const char* f : {"timeseries.csv", "waterline_loads.csv", "channel.json", "channel.svg"}) {
+        const std::string a = slurp(base / "a" / f), b = slurp(base / "b" / f);
+        EXPECT_FALSE(a.empty()) << f;
+        EXPECT_EQ(a, b) << f;
+    }
+    // summary.json: identical but for the wall-clock timing block.
+    auto ja = nlohmann::json::parse(slurp(base / "a" / "summary.json"));
+    auto jb = nlohmann::json::parse(slurp(base / "b" / "summary.json"));
+    EXPECT_TRUE(ja.contains("performance"));
+    ja.erase("performance");
+    jb.erase("performance");
+    EXPECT_EQ(ja.dump(), jb.dump());
+    // No temporary directories are left behind.
+    int entries = 0;
+    for (const auto& e : fs::directory_iterator(base)) {
+        (void)e;
+        ++entries;
+    }
+    EXPECT_EQ(entries, 2);
+    fs::remove_all(base);
+}
