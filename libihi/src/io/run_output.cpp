@@ -12,6 +12,7 @@
 #include "geometry/contact.hpp"
 #include "io/names.hpp"
 #include "ihi/error.hpp"
+#include "ihi/lindqvist.hpp"
 #include "ihi/run.hpp"
 #include "ihi/simulation.hpp"
 #include "ihi/units.hpp"
@@ -335,6 +336,18 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                     {"width_max_m", r.channel_width_max},
                     {"width_samples", st.widths.size()},
                     {"updates", r.channel_updates}};
+    if (s.manoeuvre->type() == "straight" || s.manoeuvre->type() == "backing") {
+        // Lindqvist (1989) for the same hull angles and ice (terry_fox.md §5.1); straight ahead only.
+        const lindqvist_result l = lindqvist_resistance(m, s.manoeuvre->nominal_speed());
+        j["cross_check"] = {{"lindqvist_1989",
+                             {{"R_total_N", l.total},
+                              {"R_crushing_N", l.crushing},
+                              {"R_bending_N", l.bending},
+                              {"R_submersion_N", l.submersion},
+                              {"stem_angle_deg", units::rad_to_deg(l.stem_angle)},
+                              {"waterline_angle_at_B4_deg", units::rad_to_deg(l.entrance_angle)},
+                              {"note", "for the bow; a backing run uses the same bow formula as an order of magnitude only"}}}};
+    }
     j["steps"] = r.steps;
     // Timing varies run to run; it is the only block that does (determinism tests skip it).
     j["performance"] = {{"wall_time_s", r.wall_time},
