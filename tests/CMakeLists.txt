@@ -24,6 +24,7 @@ ihi_add_test_executable(ihi_unit_tests unit
   geometry/contact_test.cpp
   geometry/channel_test.cpp
   motion/prescribed_test.cpp
+  motion/manoeuvres_test.cpp
   hull_test.cpp
   io/input_errors_test.cpp
 )

@@ -76,6 +76,7 @@ struct simulation::impl {
     double update_distance;  // [m]
     double tol;              // contact tolerance [m]
     bottom_patch bottom_ahead, bottom_astern;
+    double midship = 0.0;  // x of mid-length of the waterline [m]
     std::vector<geometry::contact_piece> pieces;
 
     impl(std::shared_ptr<const model> model_, std::shared_ptr<const motion> motion_, motion_sample initial)
@@ -89,6 +90,7 @@ struct simulation::impl {
         loads.resize(m->segments().size());
         bottom_ahead = make_bottom(*m, true);
         bottom_astern = make_bottom(*m, false);
+        midship = 0.5 * (m->x_fore() + m->x_aft());
         place_waterline();
         channel.absorb(wl_earth);
         wl_at_update = wl_earth;
@@ -158,7 +160,8 @@ struct simulation::impl {
             pieces.clear();
             const std::size_t j = (i + 1) % segs.size();
             geometry::clip_segment(edges, wl_earth[i], wl_earth[j], tol, cap, pieces);
-            double fn_sum = 0.0, area_h = 0.0, vn_len = 0.0;
+            double fn_sum = 0.0, fn_cl_sum = 0.0, area_h = 0.0, vn_len = 0.0;
+            vec2 buoy_sum{0.0, 0.0};
             failure_mode mode = failure_mode::none;
             double mode_len = 0.0;
             for (const auto& pc : pieces) {
@@ -193,6 +196,7 @@ struct simulation::impl {
                 if (o.clearing) {
                     const vec2 F = forces::contact_force(fn_cl, ice.mu, kd, sg.normal, sg.tangent);
                     out.clearing += moment_about_cg(pm, F);
+                    fn_cl_sum += fn_cl;
                 }
                 if (o.buoyancy) {
                     // Strip panel below the breaking piece, from the waterline (or from the depth
@@ -203,6 +207,8 @@ struct simulation::impl {
                     const double area = ell * depth / std::sin(km.psi);
                     const vec2 F = forces::panel_buoyancy_force(ice, area, km.psi, sg.normal, point_velocity(nu, pm));
                     out.buoyancy += moment_about_cg(pm, F);
+                    buoy_sum.x += F.x;
+                    buoy_sum.y += F.y;
                 }
                 flux[pm.y >= 0.0 ? 1 : 0] += ell * vn_mean;
                 // Contact geometry for the record (physics.md §2.3a).
@@ -221,7 +227,11 @@ struct simulation::impl {
             out.normal_speed = vn_len / out.contact_length;
             out.mode = mode;
             out.breaking_normal_force = fn_sum;
+            out.clearing_normal_force = fn_cl_sum;
+            out.buoyancy_force = std::hypot(buoy_sum.x, buoy_sum.y);
             contact.n_contact += 1;
+            const double xmid = 0.5 * (sg.p1.x + sg.p2.x), ymid = 0.5 * (sg.p1.y + sg.p2.y);
+            contact.n[ymid >= 0.0 ? 1 : 0][xmid >= midship ? 1 : 0][static_cast<int>(mode)] += 1;
             contact.contact_length += out.contact_length;
             if (mode == failure_mode::crushing) ++contact.n_crushing;
             if (mode == failure_mode::bending) ++contact.n_bending;

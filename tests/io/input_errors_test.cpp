@@ -65,7 +65,7 @@ TEST(InputErrors, ScenarioCasesNameFileLineAndKey) {
         {"negative thickness", replace(g, "thickness = 0.040", "thickness = -0.040"), ":4:13: ice.thickness: -0.04 is out of range (allowed: (0, 5])"},
         {"nan", replace(g, "flexural_strength = 31.5e3", "flexural_strength = nan"), ":5:21: ice.flexural_strength: not a finite number"},
         {"wrong type", replace(g, "speed = 0.3", "speed = \"fast\""), ":8:9: manoeuvre.speed: expected a number"},
-        {"bad choice", replace(g, "type = \"straight\"", "type = \"zigzag\""), ":7:8: manoeuvre.type: 'zigzag' is not a valid choice (allowed: straight, backing)"},
+        {"bad choice", replace(g, "type = \"straight\"", "type = \"zigzag\""), ":7:8: manoeuvre.type: 'zigzag' is not a valid choice (allowed: straight, backing, constant_radius, pure_sway, pure_yaw, star, table, sequence)"},
         {"missing table", replace(g, "[simulation]\ndt = 0.01\n", ""), ":1:1: simulation: missing required table"},
         {"dt too large", replace(g, "dt = 0.01", "dt = 1.0"), ":10:1: simulation.dt: dt = 1 s moves the hull"},
         {"no steady window", replace(g, "duration = 40.0", "duration = 5.0"), ":6:1: manoeuvre.duration: 5 s leaves no steady window"},

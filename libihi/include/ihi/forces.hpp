@@ -44,6 +44,8 @@ struct segment_load {
     double normal_speed = 0.0;    ///< hull normal velocity into the ice at the contact [m/s]
     failure_mode mode = failure_mode::none;  ///< governing failure mode (none if no breaking)
     double breaking_normal_force = 0.0;      ///< F_n of breaking, normal to the hull face [N]
+    double clearing_normal_force = 0.0;      ///< F_n of clearing, normal to the hull face [N]
+    double buoyancy_force = 0.0;             ///< magnitude of the horizontal strip buoyancy force [N]
     generalized_force breaking;   ///< this segment's share of the breaking load
     generalized_force clearing;   ///< ... of the clearing load
     generalized_force buoyancy;   ///< ... of the buoyancy load (the strip panel below it)

@@ -18,6 +18,9 @@ struct contact_summary {
     int n_bending = 0;
     int n_shear = 0;
     double contact_length = 0.0;  ///< total length in contact [m]
+    /// Segments in contact by side (0 port, 1 starboard), by half (0 aft, 1 fore of midship, the
+    /// middle of the waterline's length) and by governing mode (index of failure_mode).
+    int n[2][2][4] = {};
 };
 
 /// One run: pose, velocities, channel, step index and the last loads. Not thread-safe itself;

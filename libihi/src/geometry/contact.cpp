@@ -31,34 +31,74 @@ void add_ring(std::vector<channel_edges::edge>& edges, const ring& r) {
 
 }  // namespace
 
-channel_edges::channel_edges(const std::vector<polygon_with_holes>& channel) {
+channel_edges::channel_edges(const std::vector<polygon_with_holes>& channel, double cell) {
     for (const auto& p : channel) {
         add_ring(edges_, p.outer);
         for (const auto& h : p.holes) add_ring(edges_, h);
     }
+    if (edges_.empty()) return;
+    double xmin = edges_[0].xmin, xmax = edges_[0].xmax, ymin = edges_[0].ymin, ymax = edges_[0].ymax;
+    double len = 0.0;
+    for (const auto& e : edges_) {
+        xmin = std::min(xmin, e.xmin);
+        xmax = std::max(xmax, e.xmax);
+        ymin = std::min(ymin, e.ymin);
+        ymax = std::max(ymax, e.ymax);
+        len += std::hypot(e.b.x - e.a.x, e.b.y - e.a.y);
+    }
+    // Cell size: as asked, else about four mean edge lengths; at most ~1M cells.
+    h_ = cell > 0.0 ? cell : 4.0 * len / static_cast<double>(edges_.size());
+    const double w = std::max(xmax - xmin, 1e-12), hgt = std::max(ymax - ymin, 1e-12);
+    while ((w / h_ + 1) * (hgt / h_ + 1) > 1e6) h_ *= 2.0;
+    x0_ = xmin;
+    y0_ = ymin;
+    nx_ = static_cast<int>(w / h_) + 1;
+    ny_ = static_cast<int>(hgt / h_) + 1;
+    std::vector<int> count(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+    auto cells = [&](const edge& e, auto&& g) {
+        for (int j = cell_y(e.ymin); j <= cell_y(e.ymax); ++j)
+            for (int i = cell_x(e.xmin); i <= cell_x(e.xmax); ++i) g(j * nx_ + i);
+    };
+    for (const auto& e : edges_) cells(e, [&](int c) { ++count[c + 1]; });
+    start_.assign(count.size(), 0);
+    for (std::size_t c = 1; c < count.size(); ++c) start_[c] = start_[c - 1] + count[c];
+    items_.resize(static_cast<std::size_t>(start_.back()));
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t k = 0; k < edges_.size(); ++k) cells(edges_[k], [&](int c) { items_[fill[c]++] = static_cast<int>(k); });
+    stamp_.assign(edges_.size(), 0u);
+}
+
+int channel_edges::cell_x(double x) const noexcept {
+    const double f = std::floor((x - x0_) / h_);
+    return static_cast<int>(std::clamp(f, -1.0, static_cast<double>(nx_)));
+}
+
+int channel_edges::cell_y(double y) const noexcept {
+    const double f = std::floor((y - y0_) / h_);
+    return static_cast<int>(std::clamp(f, -1.0, static_cast<double>(ny_)));
 }
 
 bool channel_edges::contains(const vec2& p) const noexcept {
     // Even-odd crossing number with a ray towards +x; half-open rule on y avoids double counting
     // at vertices. Holes are clockwise rings and count like any other boundary.
     bool inside = false;
-    for (const edge& e : edges_) {
-        if (e.xmax < p.x) continue;
+    for_each_in_box(p.x, x0_ + nx_ * h_, p.y, p.y, [&](const edge& e) {
+        if (e.xmax < p.x) return;
         const bool a_above = e.a.y > p.y;
         const bool b_above = e.b.y > p.y;
-        if (a_above == b_above) continue;
+        if (a_above == b_above) return;
         const double x_at = e.a.x + (p.y - e.a.y) * (e.b.x - e.a.x) / (e.b.y - e.a.y);
         if (x_at > p.x) inside = !inside;
-    }
+    });
     return inside;
 }
 
 double channel_edges::distance(const vec2& p, double cap) const noexcept {
     double d = cap;
-    for (const edge& e : edges_) {
-        if (e.xmin > p.x + d || e.xmax < p.x - d || e.ymin > p.y + d || e.ymax < p.y - d) continue;
+    for_each_in_box(p.x - cap, p.x + cap, p.y - cap, p.y + cap, [&](const edge& e) {
+        if (e.xmin > p.x + d || e.xmax < p.x - d || e.ymin > p.y + d || e.ymax < p.y - d) return;
         d = std::min(d, point_segment_distance(p, e.a, e.b));
-    }
+    });
     return d;
 }
 
@@ -76,8 +116,8 @@ void clip_segment(const channel_edges& channel, const vec2& a, const vec2& b, do
     auto push = [&](double t) {
         if (t > 0.0 && t < 1.0 && nt < 64) ts[nt++] = t;
     };
-    for (const auto& e : channel.edges()) {
-        if (e.xmin > xmax || e.xmax < xmin || e.ymin > ymax || e.ymax < ymin) continue;
+    channel.for_each_in_box(xmin, xmax, ymin, ymax, [&](const channel_edges::edge& e) {
+        if (e.xmin > xmax || e.xmax < xmin || e.ymin > ymax || e.ymax < ymin) return;
         const double d1 = cross(e.a, e.b, a);
         const double d2 = cross(e.a, e.b, b);
         const double d3 = cross(a, b, e.a);
@@ -86,12 +126,12 @@ void clip_segment(const channel_edges& channel, const vec2& a, const vec2& b, do
             // Collinear overlap: the edge's end points split the segment.
             push(((e.a.x - a.x) * dx + (e.a.y - a.y) * dy) / len2);
             push(((e.b.x - a.x) * dx + (e.b.y - a.y) * dy) / len2);
-            continue;
+            return;
         }
-        if ((d1 > 0.0) == (d2 > 0.0) && d1 != 0.0 && d2 != 0.0) continue;
-        if ((d3 > 0.0) == (d4 > 0.0) && d3 != 0.0 && d4 != 0.0) continue;
+        if ((d1 > 0.0) == (d2 > 0.0) && d1 != 0.0 && d2 != 0.0) return;
+        if ((d3 > 0.0) == (d4 > 0.0) && d3 != 0.0 && d4 != 0.0) return;
         push(d1 / (d1 - d2));
-    }
+    });
     std::sort(ts, ts + nt);
 
     // Walk the pieces between consecutive crossings.

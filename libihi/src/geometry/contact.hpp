@@ -1,5 +1,6 @@
 #pragma once
 // Contact clipping in double precision against a view of the channel (no CGAL here).
+#include <algorithm>
 #include <vector>
 
 #include "ihi/geometry.hpp"
@@ -10,7 +11,8 @@ namespace ihi::geometry {
 class channel_edges {
 public:
     channel_edges() = default;
-    explicit channel_edges(const std::vector<polygon_with_holes>& channel);
+    /// `cell` [m]: size of the uniform grid that indexes the edges (0 = automatic).
+    explicit channel_edges(const std::vector<polygon_with_holes>& channel, double cell = 0.0);
 
     /// True if p lies inside the channel (crossing number over all boundaries; a point exactly
     /// on the boundary may go either way).
@@ -24,9 +26,44 @@ public:
     };
     const std::vector<edge>& edges() const noexcept { return edges_; }
 
+    /// Calls f(edge) once for every edge whose cell range overlaps the box (may include edges
+    /// outside the box; never misses one inside it).
+    template <class F>
+    void for_each_in_box(double xmin, double xmax, double ymin, double ymax, F&& f) const;
+
 private:
+    int cell_x(double x) const noexcept;
+    int cell_y(double y) const noexcept;
     std::vector<edge> edges_;
+    // Uniform grid (CSR): edges overlapping each cell.
+    double x0_ = 0.0, y0_ = 0.0, h_ = 1.0;
+    int nx_ = 0, ny_ = 0;
+    std::vector<int> start_;
+    std::vector<int> items_;
+    mutable std::vector<unsigned> stamp_;  // per-edge visit marks (one simulation = one thread)
+    mutable unsigned now_ = 0;
 };
+
+template <class F>
+void channel_edges::for_each_in_box(double xmin, double xmax, double ymin, double ymax, F&& f) const {
+    if (nx_ == 0) return;
+    const int i0 = cell_x(xmin), i1 = cell_x(xmax), j0 = cell_y(ymin), j1 = cell_y(ymax);
+    if (i1 < 0 || j1 < 0 || i0 >= nx_ || j0 >= ny_) return;
+    if (++now_ == 0) {
+        std::fill(stamp_.begin(), stamp_.end(), 0u);
+        now_ = 1;
+    }
+    for (int j = std::max(j0, 0); j <= std::min(j1, ny_ - 1); ++j)
+        for (int i = std::max(i0, 0); i <= std::min(i1, nx_ - 1); ++i) {
+            const int c = j * nx_ + i;
+            for (int k = start_[c]; k < start_[c + 1]; ++k) {
+                const int e = items_[k];
+                if (stamp_[e] == now_) continue;
+                stamp_[e] = now_;
+                f(edges_[e]);
+            }
+        }
+}
 
 /// A part of a segment [a, b] that lies in intact ice: parameters t0 < t1 in [0, 1] and the
 /// penetration (distance to the channel boundary) at its ends and middle [m].

@@ -1,5 +1,6 @@
 // Running a scenario and writing its run directory (DESIGN.md §5 "Outputs of ihi run").
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -38,17 +39,30 @@ struct recorder {
         double contact_time = 0.0;      // steps in contact
         double contact_length = 0.0;    // sum of contact length
         double fn_mode[4] = {0, 0, 0, 0};  // breaking normal force by mode (index failure_mode)
+        double fn_clearing = 0.0;
+        double f_buoyancy = 0.0;
         generalized_force breaking, clearing, buoyancy;
     };
     std::vector<seg_sum> segs;
     std::int64_t steady_steps = 0;
+    struct snapshot {
+        double t;
+        std::vector<polygon_with_holes> channel;
+    };
+    std::vector<snapshot> snapshots;
+};
+
+// One sample of the channel width along the track.
+struct width_sample {
+    double s, t, x, y, width;
+    bool steady;
 };
 
 struct run_state {
     recorder rec;
     run_result result;
     std::vector<polygon_with_holes> channel;
-    std::vector<double> widths;  // channel width samples along the steady track
+    std::vector<width_sample> widths;  // channel width along the track
 };
 
 run_state execute(const scenario& s, const progress_fn& progress) {
@@ -63,6 +77,8 @@ run_state execute(const scenario& s, const progress_fn& progress) {
     const auto steady_k = static_cast<std::int64_t>(std::ceil(s.output.steady_from / dt - 1e-9));
     rec.rows.reserve(static_cast<std::size_t>(n_steps + 1));
     rec.rows.push_back({0.0, sim.state(), sim.forces(), sim.contact()});
+    const std::int64_t snap_every =
+        s.output.snapshot_every > 0 ? std::max<std::int64_t>(1, std::llround(s.output.snapshot_every / dt)) : 0;
     const auto t0 = std::chrono::steady_clock::now();
     std::int64_t last_progress = -1;
     for (std::int64_t k = 1; k <= n_steps; ++k) {
@@ -77,11 +93,14 @@ run_state execute(const scenario& s, const progress_fn& progress) {
                 if (l.contact_length > 0.0) a.contact_time += 1.0;
                 a.contact_length += l.contact_length;
                 a.fn_mode[static_cast<int>(l.mode)] += l.breaking_normal_force;
+                a.fn_clearing += l.clearing_normal_force;
+                a.f_buoyancy += l.buoyancy_force;
                 a.breaking += l.breaking;
                 a.clearing += l.clearing;
                 a.buoyancy += l.buoyancy;
             }
         }
+        if (snap_every > 0 && k % snap_every == 0) rec.snapshots.push_back({static_cast<double>(k) * dt, sim.channel()});
         if (progress) {
             const std::int64_t pct = k * 100 / n_steps;
             if (pct != last_progress) {
@@ -119,34 +138,39 @@ run_state execute(const scenario& s, const progress_fn& progress) {
     r.real_time_factor = wall > 0.0 ? s.duration / wall : 0.0;
     r.wall_time_per_step = n_steps > 0 ? wall / static_cast<double>(n_steps) : 0.0;
 
-    // Channel width along the steady part of the track, well behind the ship (1 L astern of the
-    // centre of mass at the end of the run), sampled every mean segment length.
+    // Channel width along the track, across the course of the centre of mass, on the final channel,
+    // every mean segment length of travel, up to one waterline length behind the final position
+    // (the channel is still being cut beside the hull).
     out.channel = sim.channel();
     const geometry::channel_edges edges(out.channel);
     const double L = m->def().hull.length;
     const auto& final_pose = sim.state().pose;
-    double last_x = std::numeric_limits<double>::quiet_NaN(), last_y = 0.0;
-    for (const auto& row : rec.rows) {
-        if (row.t < s.output.steady_from) continue;
+    double travelled = 0.0, last_sample = -1e300;
+    for (std::size_t i = 0; i < rec.rows.size(); ++i) {
+        const auto& row = rec.rows[i];
         const pose& q = row.s.pose;
-        if (std::hypot(q.x - final_pose.x, q.y - final_pose.y) < L) break;
-        if (std::isfinite(last_x) && std::hypot(q.x - last_x, q.y - last_y) < m->mean_segment_length()) continue;
-        last_x = q.x;
-        last_y = q.y;
-        const vec2 n{-std::sin(q.psi), std::cos(q.psi)};
+        if (i > 0) travelled += std::hypot(q.x - rec.rows[i - 1].s.pose.x, q.y - rec.rows[i - 1].s.pose.y);
+        if (std::hypot(q.x - final_pose.x, q.y - final_pose.y) < L && row.t > s.duration - 2.0 * L / std::max(1e-9, s.manoeuvre->nominal_speed())) break;
+        if (travelled - last_sample < m->mean_segment_length()) continue;
+        const twist& nu = row.s.velocity;
+        if (std::hypot(nu.u, nu.v) <= 0.0) continue;
+        last_sample = travelled;
+        const double course = q.psi + std::atan2(nu.v, nu.u);
+        const vec2 n{-std::sin(course), std::cos(course)};
         const double w = geometry::channel_width_at(edges, {q.x, q.y}, n);
-        if (w > 0.0) out.widths.push_back(w);
+        if (w > 0.0) out.widths.push_back({travelled, row.t, q.x, q.y, w, row.t >= s.output.steady_from});
     }
-    if (!out.widths.empty()) {
-        double sum = 0.0;
-        r.channel_width_min = r.channel_width_max = out.widths.front();
-        for (double w : out.widths) {
-            sum += w;
-            r.channel_width_min = std::min(r.channel_width_min, w);
-            r.channel_width_max = std::max(r.channel_width_max, w);
-        }
-        r.channel_width_mean = sum / static_cast<double>(out.widths.size());
+    double sum = 0.0;
+    std::size_t n_steady = 0;
+    for (const auto& w : out.widths) {
+        if (!w.steady) continue;
+        if (n_steady == 0) r.channel_width_min = r.channel_width_max = w.width;
+        sum += w.width;
+        ++n_steady;
+        r.channel_width_min = std::min(r.channel_width_min, w.width);
+        r.channel_width_max = std::max(r.channel_width_max, w.width);
     }
+    if (n_steady > 0) r.channel_width_mean = sum / static_cast<double>(n_steady);
     return out;
 }
 
@@ -165,16 +189,28 @@ std::string timeseries_csv(const scenario& s, const recorder& rec) {
         "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,"
         "X_breaking_N,Y_breaking_N,N_breaking_Nm,X_clearing_N,Y_clearing_N,N_clearing_Nm,"
         "X_buoyancy_N,Y_buoyancy_N,N_buoyancy_Nm,X_total_N,Y_total_N,N_total_Nm,"
-        "contact_length_m,n_contact,n_crushing,n_bending,n_shear\n";
+        "contact_length_m,n_contact,n_crushing,n_bending,n_shear,drift_rad";
+    const char* side[2] = {"port", "stbd"};
+    const char* half[2] = {"aft", "fore"};
+    const char* mode[4] = {"none", "crushing", "bending", "shear"};
+    for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+            for (int c = 1; c < 4; ++c) out += fmt::format(",n_{}_{}_{}", side[a], half[b], mode[c]);
+    out += "\n";
     const int every = std::max(1, s.output.timeseries_every);
     for (std::size_t i = 0; i < rec.rows.size(); i += static_cast<std::size_t>(every)) {
         const auto& r = rec.rows[i];
         const auto& q = r.s.pose;
         const auto& v = r.s.velocity;
         auto g = [&](const generalized_force& f) { return fmt::format("{},{},{}", num(f.X), num(f.Y), num(f.N)); };
-        out += fmt::format("{:.6f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.t, num(q.x), num(q.y), num(q.psi), num(v.u),
+        out += fmt::format("{:.6f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.t, num(q.x), num(q.y), num(q.psi), num(v.u),
                            num(v.v), num(v.r), g(r.f.breaking), g(r.f.clearing), g(r.f.buoyancy), g(r.f.total),
-                           num(r.c.contact_length), r.c.n_contact, r.c.n_crushing, r.c.n_bending, r.c.n_shear);
+                           num(r.c.contact_length), r.c.n_contact, r.c.n_crushing, r.c.n_bending, r.c.n_shear,
+                           num(drift_angle(v)));
+        for (int a = 0; a < 2; ++a)
+            for (int b = 0; b < 2; ++b)
+                for (int c = 1; c < 4; ++c) out += fmt::format(",{}", r.c.n[a][b][c]);
+        out += "\n";
     }
     return out;
 }
@@ -183,6 +219,7 @@ std::string waterline_csv(const model& m, const recorder& rec) {
     std::string out =
         "segment,side,x1_m,y1_m,x2_m,y2_m,psi1_deg,psi2_deg,length_m,contact_fraction,"
         "mean_contact_length_m,line_load_crushing_Npm,line_load_bending_Npm,line_load_shear_Npm,"
+        "line_load_clearing_Npm,line_load_buoyancy_Npm,"
         "X_breaking_N,Y_breaking_N,X_clearing_N,Y_clearing_N,X_buoyancy_N,Y_buoyancy_N\n";
     const double n = std::max<double>(1.0, static_cast<double>(rec.steady_steps));
     const auto& segs = m.segments();
@@ -191,13 +228,21 @@ std::string waterline_csv(const model& m, const recorder& rec) {
         const auto& a = rec.segs[i];
         // Time-mean normal line load on the hull face: mean breaking normal force / segment length.
         auto ll = [&](failure_mode md) { return num(a.fn_mode[static_cast<int>(md)] / n / sg.length); };
-        out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, sg.side > 0 ? "starboard" : "port",
+        out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, sg.side > 0 ? "starboard" : "port",
                            num(sg.p1.x), num(sg.p1.y), num(sg.p2.x), num(sg.p2.y), num(units::rad_to_deg(sg.psi1)),
                            num(units::rad_to_deg(sg.psi2)), num(sg.length), num(a.contact_time / n),
                            num(a.contact_length / n), ll(failure_mode::crushing), ll(failure_mode::bending),
-                           ll(failure_mode::shear), num(a.breaking.X / n), num(a.breaking.Y / n), num(a.clearing.X / n),
+                           ll(failure_mode::shear), num(a.fn_clearing / n / sg.length), num(a.f_buoyancy / n / sg.length),
+                           num(a.breaking.X / n), num(a.breaking.Y / n), num(a.clearing.X / n),
                            num(a.clearing.Y / n), num(a.buoyancy.X / n), num(a.buoyancy.Y / n));
     }
+    return out;
+}
+
+std::string width_csv(const run_state& st) {
+    std::string out = "s_m,t_s,x_m,y_m,width_m,steady\n";
+    for (const auto& w : st.widths)
+        out += fmt::format("{},{:.6f},{},{},{},{}\n", num(w.s), w.t, num(w.x), num(w.y), num(w.width), w.steady ? 1 : 0);
     return out;
 }
 
@@ -218,6 +263,17 @@ std::string channel_json(const run_state& st) {
         polys.push_back({{"outer", ring_json(p.outer)}, {"holes", holes}});
     }
     j["channel"] = polys;
+    nlohmann::json snaps = nlohmann::json::array();
+    for (const auto& snap : st.rec.snapshots) {
+        nlohmann::json ps = nlohmann::json::array();
+        for (const auto& p : snap.channel) {
+            nlohmann::json holes = nlohmann::json::array();
+            for (const auto& h : p.holes) holes.push_back(ring_json(h));
+            ps.push_back({{"outer", ring_json(p.outer)}, {"holes", holes}});
+        }
+        snaps.push_back({{"t_s", snap.t}, {"channel", ps}});
+    }
+    j["snapshots"] = snaps;
     nlohmann::json track = nlohmann::json::array();
     const std::size_t every = std::max<std::size_t>(1, st.rec.rows.size() / 2000);
     for (std::size_t i = 0; i < st.rec.rows.size(); i += every) {
@@ -258,6 +314,14 @@ std::string channel_svg(const run_state& st, const model& m) {
         for (const auto& hh : p.holes) d += path(hh);
     }
     out += fmt::format("<path d=\"{}\" fill=\"#2a6fb0\" fill-opacity=\"0.55\" fill-rule=\"evenodd\" stroke=\"#123\" stroke-width=\"{}\"/>\n", d, num(0.002 * L));
+    for (const auto& snap : st.rec.snapshots) {
+        std::string ds;
+        for (const auto& p : snap.channel) {
+            ds += path(p.outer);
+            for (const auto& hh : p.holes) ds += path(hh);
+        }
+        out += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#2a6fb0\" stroke-opacity=\"0.5\" stroke-width=\"{}\"/>\n", ds, num(0.002 * L));
+    }
     std::string t;
     const std::size_t every = std::max<std::size_t>(1, st.rec.rows.size() / 1000);
     for (std::size_t i = 0; i < st.rec.rows.size(); i += every)
@@ -334,7 +398,7 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
     j["channel"] = {{"width_mean_m", r.channel_width_mean},
                     {"width_min_m", r.channel_width_min},
                     {"width_max_m", r.channel_width_max},
-                    {"width_samples", st.widths.size()},
+                    {"width_samples", std::count_if(st.widths.begin(), st.widths.end(), [](const width_sample& w) { return w.steady; })},
                     {"updates", r.channel_updates}};
     if (s.manoeuvre->type() == "straight" || s.manoeuvre->type() == "backing") {
         // Lindqvist (1989) for the same hull angles and ice (terry_fox.md §5.1); straight ahead only.
@@ -379,6 +443,7 @@ run_result run_scenario_to_directory(const scenario& s, const std::string& out_d
         write_file(tmp / "timeseries.csv", timeseries_csv(s, st.rec));
         write_file(tmp / "waterline_loads.csv", waterline_csv(*m, st.rec));
         write_file(tmp / "channel.json", channel_json(st));
+        write_file(tmp / "channel_width.csv", width_csv(st));
         write_file(tmp / "channel.svg", channel_svg(st, *m));
         write_file(tmp / "summary.json", summary_json(s, *m, st));
         if (fs::exists(target)) {

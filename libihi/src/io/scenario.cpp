@@ -1,4 +1,5 @@
 // Scenario files (DESIGN.md §5). Every key is checked; unknown keys are errors.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -69,6 +70,79 @@ void read_ice(io::table_reader& t, ice_def& ice) {
     t.finish();
 }
 
+const std::vector<std::string> motion_types{"straight", "backing", "constant_radius", "pure_sway", "pure_yaw", "star", "table", "sequence"};
+
+// One manoeuvre (or one leg of a sequence) from its table. Checks every key.
+std::shared_ptr<const motion> read_motion(io::table_reader& t, const fs::path& base, pose start, bool top) {
+    const auto type_opt = t.optional_choice("type", motion_types);
+    if (!type_opt) t.fail("type", "missing required key (allowed: straight, backing, constant_radius, pure_sway, pure_yaw, star, table, sequence)");
+    const std::string type = *type_opt;
+    auto speed = [&]() {
+        auto v = t.optional_number("speed", {0.0, 20.0, true});
+        auto kn = t.optional_number("speed_kn", {0.0, 40.0, true});
+        if (v && kn) t.fail_node(*t.raw().get("speed_kn"), "speed_kn", "speed given twice (speed and speed_kn); keep one");
+        if (!v && !kn) t.fail("speed", "missing required key (allowed: (0, 20] m/s, or speed_kn)");
+        return v ? *v : units::kn_to_mps(*kn);
+    };
+    auto guarded = [&](const char* key, auto make) {
+        try {
+            return make();
+        } catch (const error& e) {
+            t.fail(key, e.what());
+        }
+    };
+    std::shared_ptr<const motion> m;
+    if (type == "straight" || type == "backing") {
+        const double V = speed();
+        m = type == "straight" ? make_straight(V, start) : make_backing(V, start);
+    } else if (type == "constant_radius") {
+        const double V = speed();
+        const double R = t.number("radius", {0.0, 1e6, true});
+        const double drift = t.optional_angle("drift", {-89.0, 89.0}).value_or(0.0);
+        const std::string dir = t.optional_choice("turn", {"starboard", "port"}).value_or("starboard");
+        m = make_constant_radius(V, R, drift, dir == "port" ? turn_direction::port : turn_direction::starboard, start);
+    } else if (type == "pure_sway" || type == "pure_yaw") {
+        const double V = speed();
+        const double A = t.number("amplitude", {0.0, 1e4});
+        const double T = t.number("period", {0.0, 1e6, true});
+        m = type == "pure_sway" ? make_pure_sway(V, A, T, start) : make_pure_yaw(V, A, T, start);
+    } else if (type == "star") {
+        star_def d;
+        d.speed = speed();
+        d.leg_duration = t.number("leg_duration", {0.0, 1e6, true});
+        d.ramp = t.number_or("ramp", {0.0, 1e6, true}, d.ramp);
+        d.turn_duration = t.number_or("turn_duration", {0.0, 1e6, true}, d.turn_duration);
+        d.heading_change = t.optional_angle("heading_change", {-360.0, 360.0}).value_or(d.heading_change);
+        d.legs = static_cast<int>(t.optional_integer("legs", 1, 1000).value_or(d.legs));
+        m = guarded("ramp", [&] { return make_star(d, start); });
+    } else if (type == "table") {
+        const std::string file = t.string("file");
+        const fs::path p = fs::path(file).is_absolute() ? fs::path(file) : base / file;
+        if (!fs::exists(p)) t.fail_node(*t.raw().get("file"), "file", "file not found: " + p.string());
+        m = load_motion_table(p.lexically_normal().string(), start);
+    } else {  // sequence
+        const toml::array* legs = t.optional_array("leg");
+        if (!legs || legs->empty()) t.fail("leg", "missing [[manoeuvre.leg]] tables (allowed: one or more legs)");
+        std::vector<motion_leg> out;
+        int i = 0;
+        for (const toml::node& n : *legs) {
+            ++i;
+            const toml::table* lt = n.as_table();
+            if (!lt) t.fail_node(n, "leg", "expected a table");
+            io::table_reader leg(*lt, t.file(), t.qualified(fmt::format("leg[{}]", i)));
+            motion_leg l;
+            l.duration = leg.number("duration", {0.0, 1e7, true});
+            l.transition = leg.number_or("transition", {0.0, 1e6}, 0.0);
+            l.leg = read_motion(leg, base, pose{}, false);
+            out.push_back(l);
+        }
+        m = guarded("leg", [&] { return make_sequence(std::move(out), start); });
+    }
+    (void)top;
+    t.finish();
+    return m;
+}
+
 }  // namespace
 
 scenario load_scenario(const std::string& path) {
@@ -108,26 +182,19 @@ scenario load_scenario(const std::string& path) {
     // [manoeuvre]
     io::table_reader mn = r.table("manoeuvre");
     const toml::source_region mn_where = mn.raw().source();
-    const auto type_opt = mn.optional_choice("type", {"straight", "backing"});
-    if (!type_opt) mn.fail("type", "missing required key (allowed: straight, backing)");
-    const std::string type = *type_opt;
-    auto speed = mn.optional_number("speed", {0.0, 20.0, true});
-    auto speed_kn = mn.optional_number("speed_kn", {0.0, 40.0, true});
-    if (speed && speed_kn) mn.fail("speed_kn", "speed given twice (speed and speed_kn); keep one");
-    if (!speed && !speed_kn) mn.fail("speed", "missing required key (allowed: (0, 20] m/s, or speed_kn)");
-    const double V = speed ? *speed : units::kn_to_mps(*speed_kn);
     s.duration = mn.number("duration", {0.0, 1e7, true});
     pose start;
     start.psi = mn.optional_angle("heading", {-360.0, 360.0}).value_or(0.0);
-    mn.finish();
-    s.manoeuvre = type == "straight" ? make_straight(V, start) : make_backing(V, start);
+    s.manoeuvre = read_motion(mn, base, start, true);
+    const double V = s.manoeuvre->nominal_speed();
     // [output]
     const double L = s.model.hull.length;
-    s.output.steady_from = (1.5 * L + s.model.initial_channel.edge_gap + s.model.initial_channel.dock_length) / V;
+    s.output.steady_from = V > 0 ? (1.5 * L + s.model.initial_channel.edge_gap + s.model.initial_channel.dock_length) / V : 0.0;
     if (auto out = r.optional_table("output")) {
         const toml::node* sf = out->raw().get("steady_from");
         s.output.steady_from = out->number_or("steady_from", {0.0, 1e7}, s.output.steady_from);
         s.output.timeseries_every = static_cast<int>(out->optional_integer("timeseries_every", 1, 1000000).value_or(1));
+        s.output.snapshot_every = out->number_or("snapshot_every", {0.0, 1e7}, 0.0);
         if (sf && s.output.steady_from >= s.duration)
             io::fail_at(path, sf->source(), "output.steady_from",
                         fmt::format("{:g} s is not before the end of the run (allowed: [0, manoeuvre.duration = {:g} s))", s.output.steady_from, s.duration));
@@ -156,8 +223,11 @@ void validate_scenario(const scenario& s) {
     // The hull must not jump more than one segment length per step (physics.md §2.2 asks for
     // 0.25; more than 1 would skip ice).
     const double half_len = 0.5 * (m->x_fore() - m->x_aft());
-    const auto v = s.manoeuvre->sample(0.0).velocity;
-    const double vmax = std::hypot(std::abs(v.u) + std::abs(v.r) * 0.5 * m->max_beam(), std::abs(v.v) + std::abs(v.r) * half_len);
+    double vmax = 0.0;
+    for (int i = 0; i <= 256; ++i) {
+        const auto v = s.manoeuvre->sample(s.duration * i / 256.0).velocity;
+        vmax = std::max(vmax, std::hypot(std::abs(v.u) + std::abs(v.r) * 0.5 * m->max_beam(), std::abs(v.v) + std::abs(v.r) * half_len));
+    }
     const double jump = vmax * m->dt();
     if (jump > m->mean_segment_length())
         throw error(errc::invalid_input,
