@@ -32,6 +32,8 @@ void validate_options(const model_options& o) {
     if (!in(o.channel_update_distance, 0.0, 10.0)) bad_option("options.channel_update_distance", o.channel_update_distance, "[0, 10] segment lengths");
     if (!in(o.contact_tolerance, 1e-9, 0.1)) bad_option("options.contact_tolerance", o.contact_tolerance, "[1e-9, 0.1] segment lengths");
     if (!in(o.channel_simplify, 0.0, 1.0)) bad_option("options.channel_simplify", o.channel_simplify, "[0, 1] contact tolerances");
+    if (!in(o.channel_tile, 0.0, 100.0) || (o.channel_tile > 0.0 && o.channel_tile < 0.05))
+        bad_option("options.channel_tile", o.channel_tile, "0 (no tiles) or [0.05, 100] waterline lengths");
 }
 
 // Resamples one side (stem to stern) into n segments. Corners (the ends and nodes where the

@@ -62,7 +62,7 @@ struct simulation::impl {
     std::shared_ptr<const motion> mo;
     forces::ice_constants ice;
     geometry::channel_tracker channel;
-    geometry::channel_edges edges;
+    geometry::channel_index edges;
     motion_sample state;
     motion_sample pending;
     std::int64_t k = 0;
@@ -77,12 +77,17 @@ struct simulation::impl {
     double tol;              // contact tolerance [m]
     bottom_patch bottom_ahead, bottom_astern;
     double midship = 0.0;  // x of mid-length of the waterline [m]
+    bool convex = false;   // the waterline is convex (cheaper channel updates)
     std::vector<geometry::contact_piece> pieces;
 
     impl(std::shared_ptr<const model> model_, std::shared_ptr<const motion> motion_, motion_sample initial)
         : m(std::move(model_)), mo(std::move(motion_)), ice(forces::make_ice_constants(m->ice())),
-          channel(initial_rings(*m, initial), m->options().channel_simplify * m->options().contact_tolerance * m->mean_segment_length(),
-                  m->options().contact_tolerance * m->mean_segment_length()),
+          channel(initial_rings(*m, initial), m->options().channel_tile * m->def().hull.length,
+                  m->options().channel_simplify * m->options().contact_tolerance * m->mean_segment_length(),
+                  m->options().contact_tolerance * m->mean_segment_length(),
+                  // Tile grid centred on the start, so a straight track runs along tile middles.
+                  vec2{initial.pose.x - 0.5 * m->options().channel_tile * m->def().hull.length,
+                       initial.pose.y - 0.5 * m->options().channel_tile * m->def().hull.length}),
           state(initial), pending(initial) {
         const auto& o = m->options();
         update_distance = o.channel_update_distance * m->mean_segment_length();
@@ -92,9 +97,10 @@ struct simulation::impl {
         bottom_astern = make_bottom(*m, false);
         midship = 0.5 * (m->x_fore() + m->x_aft());
         place_waterline();
-        channel.absorb(wl_earth);
+        convex = geometry::is_convex(m->waterline());
+        channel.absorb(wl_earth, convex);
         wl_at_update = wl_earth;
-        edges = geometry::channel_edges(channel.view());
+        edges.update(channel.tiles(), channel.tile_size(), nullptr, channel.tile_origin());
     }
 
     // Open water behind a straight ice edge across the track at the hull's leading end, plus an
@@ -281,9 +287,9 @@ struct simulation::impl {
         for (std::size_t i = 0; i < wl_earth.size(); ++i)
             moved = std::max(moved, std::hypot(wl_earth[i].x - wl_at_update[i].x, wl_earth[i].y - wl_at_update[i].y));
         if (moved < update_distance || moved == 0.0) return;
-        channel.absorb(wl_earth);
+        channel.absorb(wl_earth, convex);
         wl_at_update = wl_earth;
-        edges = geometry::channel_edges(channel.view());
+        edges.update(channel.tiles(), channel.tile_size(), &channel.changed(), channel.tile_origin());
         ++updates;
     }
 

@@ -20,13 +20,13 @@ TEST(Channel, DocumentedOrientationIsCounterClockwiseForCgal) {
     const ring r{{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // (x, y): +x then +y
     EXPECT_TRUE(is_counterclockwise(r));
     EXPECT_GT(signed_area(r), 0.0);
-    channel_tracker c({r}, 0.0, 0.0);
+    channel_tracker c({r}, 0.0, 0.0, 0.0);
     ASSERT_EQ(c.view().size(), 1u);
     EXPECT_TRUE(is_counterclockwise(c.view()[0].outer));
 }
 
 TEST(Channel, UnionOfOverlappingSquares) {
-    channel_tracker c({square(0, 0, 1)}, 1e-9, 1e-9);
+    channel_tracker c({square(0, 0, 1)}, 0.0, 1e-9, 1e-9);
     c.absorb(square(0.5, 0.5, 1));
     // 1 + 1 - 0.25 overlap.
     EXPECT_NEAR(c.area(), 1.75, 1e-12);
@@ -36,9 +36,8 @@ TEST(Channel, UnionOfOverlappingSquares) {
 
 TEST(Channel, RingOfSquaresLeavesAHoleOrientedClockwise) {
     // Four squares around a centre square form a frame with an island of intact ice.
-    channel_tracker c({square(0, 0, 3)}, 1e-9, 1e-9);
     // Rebuild as frame: start from the left column and add the others.
-    channel_tracker f({{{0, 0}, {1, 0}, {1, 3}, {0, 3}}}, 1e-9, 1e-9);
+    channel_tracker f({{{0, 0}, {1, 0}, {1, 3}, {0, 3}}}, 0.0, 1e-9, 1e-9);
     f.absorb({{2, 0}, {3, 0}, {3, 3}, {2, 3}});
     f.absorb({{0, 0}, {3, 0}, {3, 1}, {0, 1}});
     f.absorb({{0, 2}, {3, 2}, {3, 3}, {0, 3}});
@@ -53,7 +52,7 @@ TEST(Channel, RingOfSquaresLeavesAHoleOrientedClockwise) {
 }
 
 TEST(Channel, CollinearVerticesAreMergedAndCopiesAreIndependent) {
-    channel_tracker c({square(0, 0, 1)}, 1e-9, 1e-9);
+    channel_tracker c({square(0, 0, 1)}, 0.0, 1e-9, 1e-9);
     c.absorb(square(1, 0, 1));  // shares an edge: result is a 2 x 1 rectangle
     EXPECT_EQ(c.vertex_count(), 4u);
     channel_tracker copy = c;
@@ -63,7 +62,35 @@ TEST(Channel, CollinearVerticesAreMergedAndCopiesAreIndependent) {
 }
 
 TEST(Channel, NonSimpleWaterlineIsAGeometryError) {
-    channel_tracker c({square(0, 0, 1)}, 0.0, 0.0);
+    channel_tracker c({square(0, 0, 1)}, 0.0, 0.0, 0.0);
     const ring bowtie{{0, 0}, {1, 1}, {1, 0}, {0, 1}};
     EXPECT_THROW(c.absorb(bowtie), ihi::error);
+}
+
+TEST(Channel, TiledChannelEqualsUntiled) {
+    // The same unions with tiles of 0.7 m and without: same area, same merged outline area,
+    // same contains() and distance() answers.
+    channel_tracker plain({square(-2, -1, 2)}, 0.0, 1e-9, 1e-9);
+    channel_tracker tiled({square(-2, -1, 2)}, 0.7, 1e-9, 1e-9);
+    for (int k = 0; k < 12; ++k) {
+        const ring r{{0.3 * k, -0.4}, {0.3 * k + 1.0, -0.2}, {0.3 * k + 1.2, 0.3}, {0.3 * k, 0.5}};
+        plain.absorb(r);
+        tiled.absorb(r);
+    }
+    EXPECT_GT(tiled.tiles().size(), 4u);
+    EXPECT_NEAR(tiled.area(), plain.area(), 1e-9);
+    const auto merged = tiled.view();
+    double a = 0.0;
+    for (const auto& p : merged) a += signed_area(p.outer);
+    EXPECT_NEAR(a, plain.area(), 1e-9);
+    channel_index ip, it;
+    ip.update(plain.tiles(), 0.0, nullptr);
+    it.update(tiled.tiles(), tiled.tile_size(), nullptr);
+    for (double x = -2.5; x < 5.0; x += 0.173)
+        for (double y = -1.3; y < 1.3; y += 0.151) {
+            EXPECT_EQ(ip.contains({x, y}), it.contains({x, y})) << x << " " << y;
+            if (!ip.contains({x, y})) {
+                EXPECT_NEAR(ip.distance({x, y}, 10.0), it.distance({x, y}, 10.0), 1e-12) << x << " " << y;
+            }
+        }
 }

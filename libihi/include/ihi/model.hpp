@@ -88,6 +88,9 @@ struct model_options {
     double contact_tolerance = 1e-3;
     /// Channel boundary simplification tolerance, fraction of the contact tolerance [-].
     double channel_simplify = 0.1;
+    /// Side of the square tiles the channel is stored in, in waterline lengths; 0 = one polygon
+    /// set for the whole channel (the reference implementation) [-].
+    double channel_tile = 1.0;
 };
 
 /// Initial channel (open water and broken ice) at t = 0 (physics.md §2.2).

@@ -6,6 +6,7 @@
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -43,33 +44,6 @@ double dist_to_line(const vec2& p, const vec2& a, const vec2& b) {
     return std::abs((p.x - a.x) * dy - (p.y - a.y) * dx) / len;
 }
 
-// Removes duplicate and near-collinear vertices: a vertex is dropped when it lies within `tol`
-// of the line through its (kept) neighbours. One forward pass, then wrap-around passes until
-// nothing changes; deterministic.
-ring simplify(const ring& in, double tol) {
-    if (tol <= 0.0 || in.size() <= 3) return in;
-    ring r = in;
-    bool changed = true;
-    while (changed && r.size() > 3) {
-        changed = false;
-        ring out;
-        out.reserve(r.size());
-        const std::size_t n = r.size();
-        for (std::size_t i = 0; i < n; ++i) {
-            const vec2& prev = out.empty() ? r[n - 1] : out.back();
-            const vec2& next = r[(i + 1) % n];
-            if (r.size() - (i - out.size()) > 3 && dist_to_line(r[i], prev, next) < tol) {
-                changed = true;
-                continue;
-            }
-            out.push_back(r[i]);
-        }
-        if (out.size() < 3) break;
-        r.swap(out);
-    }
-    return r;
-}
-
 double perimeter(const ring& r) {
     double p = 0.0;
     for (std::size_t i = 0; i < r.size(); ++i) {
@@ -99,17 +73,62 @@ bool is_counterclockwise(const ring& r) {
 bool is_simple(const ring& r) { return r.size() >= 3 && to_cgal(r).is_simple(); }
 
 struct channel_tracker::impl {
-    cgal_set set;
-    std::vector<polygon_with_holes> view;
-    double area = 0.0;
+    double tile = 0.0;  // tile size [m], 0 = one tile
+    double ox = 0.0, oy = 0.0;  // origin of the tile grid [m]
     double simplify_tol = 0.0;
     double min_hole_width = 0.0;
+    std::map<tile_key, std::vector<polygon_with_holes>> tiles;
+    std::vector<tile_key> changed;
 
-    // Rounds a CGAL boundary to double and simplifies it; returns false if no valid ring
-    // results (degenerate sliver).
-    bool round_ring(const cgal_polygon& p, ring& out) const {
+    // Tile box and its border lines (exact doubles).
+    struct box {
+        double x0, x1, y0, y1;
+    };
+    box box_of(tile_key k) const {
+        return {ox + tile_i(k) * tile, ox + (tile_i(k) + 1) * tile, oy + tile_j(k) * tile, oy + (tile_j(k) + 1) * tile};
+    }
+
+    // Which border lines of the tile a vertex lies on (bit mask).
+    unsigned border_mask(const vec2& v, const box& b) const {
+        if (tile <= 0.0) return 0u;
+        return (v.x == b.x0 ? 1u : 0u) | (v.x == b.x1 ? 2u : 0u) | (v.y == b.y0 ? 4u : 0u) | (v.y == b.y1 ? 8u : 0u);
+    }
+
+    // Removes duplicate and near-collinear vertices (within `tol` of the line through the kept
+    // neighbours), never a vertex on the tile border; deterministic.
+    ring simplify_ring(const ring& in, const box& b) const {
+        const double tol = simplify_tol;
+        if (tol <= 0.0 || in.size() <= 3) return in;
+        ring r = in;
+        bool again = true;
+        while (again && r.size() > 3) {
+            again = false;
+            ring out;
+            out.reserve(r.size());
+            const std::size_t n = r.size();
+            for (std::size_t i = 0; i < n; ++i) {
+                const vec2& prev = out.empty() ? r[n - 1] : out.back();
+                const vec2& next = r[(i + 1) % n];
+                const std::size_t removed = i - out.size();
+                // A vertex on a tile border may go only when both neighbours lie on the same border
+                // line (the border stays exactly where the neighbouring tile has it).
+                const unsigned mb = border_mask(r[i], b);
+                const bool movable = mb == 0u || (mb & border_mask(prev, b) & border_mask(next, b)) != 0u;
+                if (n - removed > 3 && movable && dist_to_line(r[i], prev, next) < tol) {
+                    again = true;
+                    continue;
+                }
+                out.push_back(r[i]);
+            }
+            if (out.size() < 3) break;
+            r.swap(out);
+        }
+        return r;
+    }
+
+    bool round_ring(const cgal_polygon& p, const box& b, ring& out) const {
         ring raw = to_double(p);
-        ring simp = simplify(raw, simplify_tol);
+        ring simp = simplify_ring(raw, b);
         if (simp.size() >= 3 && is_simple(simp)) {
             out.swap(simp);
             return true;
@@ -121,18 +140,27 @@ struct channel_tracker::impl {
         return false;
     }
 
-    // Rebuilds the double view (and the exact set from it, so coordinates stay short doubles
-    // instead of growing rationals).
-    void rebuild_from_set() {
+    static std::vector<cgal_pwh> to_cgal_pwhs(const std::vector<polygon_with_holes>& view) {
+        std::vector<cgal_pwh> pwhs;
+        pwhs.reserve(view.size());
+        for (const polygon_with_holes& p : view) {
+            std::vector<cgal_polygon> holes;
+            for (const ring& h : p.holes) holes.push_back(to_cgal(h));
+            pwhs.emplace_back(to_cgal(p.outer), holes.begin(), holes.end());
+        }
+        return pwhs;
+    }
+
+    // Rounds the set to a double view (simplified, checked).
+    std::vector<polygon_with_holes> round_set(const cgal_set& set, const box& b) const {
         std::vector<cgal_pwh> pwhs;
         set.polygons_with_holes(std::back_inserter(pwhs));
         std::vector<polygon_with_holes> next;
         next.reserve(pwhs.size());
         for (const cgal_pwh& pwh : pwhs) {
             polygon_with_holes out;
-            if (!round_ring(pwh.outer_boundary(), out.outer)) {
-                if (std::abs(CGAL::to_double(pwh.outer_boundary().area())) <
-                    min_hole_width * min_hole_width)
+            if (!round_ring(pwh.outer_boundary(), b, out.outer)) {
+                if (std::abs(CGAL::to_double(pwh.outer_boundary().area())) < min_hole_width * min_hole_width)
                     continue;  // a dust-sized fragment of open water: ignore
                 throw error(errc::geometry_error,
                             "channel update: a channel boundary became non-simple after rounding (" +
@@ -140,85 +168,186 @@ struct channel_tracker::impl {
             }
             for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) {
                 ring hole;
-                if (!round_ring(*h, hole)) continue;  // degenerate island: broken
+                if (!round_ring(*h, b, hole)) continue;  // degenerate island: broken
                 const double a = std::abs(signed_area(hole));
                 if (2.0 * a / perimeter(hole) < min_hole_width) continue;  // sliver of ice
                 out.holes.push_back(std::move(hole));
             }
             next.push_back(std::move(out));
         }
-        view.swap(next);
-        rebuild_set_from_view();
+        return next;
     }
 
-    void rebuild_set_from_view() {
-        std::vector<cgal_pwh> pwhs;
-        pwhs.reserve(view.size());
-        area = 0.0;
-        for (const polygon_with_holes& p : view) {
-            std::vector<cgal_polygon> holes;
-            for (const ring& h : p.holes) {
-                holes.push_back(to_cgal(h));
-                area += signed_area(h);  // negative (clockwise)
+    // Tiles overlapped by a bounding box.
+    std::vector<tile_key> tiles_over(double xmin, double xmax, double ymin, double ymax) const {
+        if (tile <= 0.0) return {make_tile_key(0, 0)};
+        std::vector<tile_key> out;
+        const int i0 = static_cast<int>(std::floor((xmin - ox) / tile)), i1 = static_cast<int>(std::floor((xmax - ox) / tile));
+        const int j0 = static_cast<int>(std::floor((ymin - oy) / tile)), j1 = static_cast<int>(std::floor((ymax - oy) / tile));
+        for (int i = i0; i <= i1; ++i)
+            for (int j = j0; j <= j1; ++j) out.push_back(make_tile_key(i, j));
+        return out;
+    }
+
+    // Clips a convex counter-clockwise ring to the tile box (Sutherland-Hodgman, in double; the
+    // crossing with a border line is computed from the edge alone, so neighbouring tiles get
+    // bit-identical border points and x or y exactly on the line).
+    static ring clip_convex(const ring& in, const box& b) {
+        ring cur = in;
+        auto pass = [&](auto inside, auto cross) {
+            ring out;
+            const std::size_t n = cur.size();
+            for (std::size_t i = 0; i < n; ++i) {
+                const vec2& p = cur[i];
+                const vec2& q = cur[(i + 1) % n];
+                const bool ip = inside(p), iq = inside(q);
+                if (ip) out.push_back(p);
+                if (ip != iq) out.push_back(cross(p, q));
             }
-            area += signed_area(p.outer);
-            pwhs.emplace_back(to_cgal(p.outer), holes.begin(), holes.end());
+            cur.swap(out);
+        };
+        auto at_x = [](double X) {
+            return [X](const vec2& p, const vec2& q) {
+                // Orient the edge so that neighbouring tiles compute the same point.
+                const bool fwd = p.x < q.x || (p.x == q.x && p.y < q.y);
+                const vec2& a = fwd ? p : q;
+                const vec2& c = fwd ? q : p;
+                return vec2{X, a.y + (X - a.x) * (c.y - a.y) / (c.x - a.x)};
+            };
+        };
+        auto at_y = [](double Y) {
+            return [Y](const vec2& p, const vec2& q) {
+                const bool fwd = p.y < q.y || (p.y == q.y && p.x < q.x);
+                const vec2& a = fwd ? p : q;
+                const vec2& c = fwd ? q : p;
+                return vec2{a.x + (Y - a.y) * (c.x - a.x) / (c.y - a.y), Y};
+            };
+        };
+        pass([&](const vec2& p) { return p.x >= b.x0; }, at_x(b.x0));
+        if (cur.size() >= 3) pass([&](const vec2& p) { return p.x <= b.x1; }, at_x(b.x1));
+        if (cur.size() >= 3) pass([&](const vec2& p) { return p.y >= b.y0; }, at_y(b.y0));
+        if (cur.size() >= 3) pass([&](const vec2& p) { return p.y <= b.y1; }, at_y(b.y1));
+        // Drop repeated points (a vertex exactly on a border line).
+        ring out;
+        for (const vec2& v : cur)
+            if (out.empty() || v.x != out.back().x || v.y != out.back().y) out.push_back(v);
+        while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
+        return out;
+    }
+
+    // tile <- tile U (polygon n tile box). `convex`: the polygon is convex (clipped in double).
+    void add(const cgal_polygon& p, const ring& pd, bool convex) {
+        const CGAL::Bbox_2 bb = p.bbox();
+        changed.clear();
+        for (tile_key k : tiles_over(bb.xmin(), bb.xmax(), bb.ymin(), bb.ymax())) {
+            const box b = box_of(k);
+            cgal_set piece;
+            const bool inside = bb.xmin() >= b.x0 && bb.xmax() <= b.x1 && bb.ymin() >= b.y0 && bb.ymax() <= b.y1;
+            if (tile > 0.0 && convex && !inside) {
+                const ring c = clip_convex(pd, b);
+                if (c.size() < 3 || std::abs(signed_area(c)) <= 0.0) continue;
+                piece.insert(to_cgal(c));
+            } else if (tile > 0.0 && !inside) {
+                cgal_polygon bx;
+                bx.push_back(point(b.x0, b.y0));
+                bx.push_back(point(b.x1, b.y0));
+                bx.push_back(point(b.x1, b.y1));
+                bx.push_back(point(b.x0, b.y1));
+                piece.insert(bx);
+                piece.intersection(p);
+                if (piece.is_empty()) continue;
+            } else {
+                piece.insert(p);
+            }
+            auto it = tiles.find(k);
+            if (it != tiles.end() && !it->second.empty()) {
+                const std::vector<cgal_pwh> old = to_cgal_pwhs(it->second);
+                piece.join(old.begin(), old.end());
+            }
+            tiles[k] = round_set(piece, b);
+            changed.push_back(k);
         }
-        set = cgal_set();
-        set.join(pwhs.begin(), pwhs.end());
     }
 };
 
-channel_tracker::channel_tracker(const std::vector<ring>& initial, double simplify_tol,
-                                 double min_hole_width)
+channel_tracker::channel_tracker(const std::vector<ring>& initial, double tile_size, double simplify_tol,
+                                 double min_hole_width, vec2 tile_origin)
     : impl_(std::make_unique<impl>()) {
+    impl_->tile = tile_size;
+    impl_->ox = tile_origin.x;
+    impl_->oy = tile_origin.y;
     impl_->simplify_tol = simplify_tol;
     impl_->min_hole_width = min_hole_width;
+    std::vector<tile_key> all;
     for (const ring& r : initial) {
         if (r.size() < 3 || !is_simple(r))
             throw error(errc::geometry_error, "initial channel: a polygon is not simple");
         cgal_polygon p = to_cgal(r);
         if (p.orientation() != CGAL::COUNTERCLOCKWISE) p.reverse_orientation();
-        impl_->set.join(p);
+        impl_->add(p, {}, false);
+        all.insert(all.end(), impl_->changed.begin(), impl_->changed.end());
     }
-    impl_->rebuild_from_set();
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    impl_->changed = all;
 }
 
 channel_tracker::~channel_tracker() = default;
 
-channel_tracker::channel_tracker(const channel_tracker& o) : impl_(std::make_unique<impl>()) {
-    impl_->simplify_tol = o.impl_->simplify_tol;
-    impl_->min_hole_width = o.impl_->min_hole_width;
-    impl_->view = o.impl_->view;
-    impl_->rebuild_set_from_view();
-}
+channel_tracker::channel_tracker(const channel_tracker& o) : impl_(std::make_unique<impl>(*o.impl_)) {}
 
 channel_tracker& channel_tracker::operator=(const channel_tracker& o) {
-    if (this != &o) {
-        channel_tracker copy(o);
-        impl_.swap(copy.impl_);
-    }
+    if (this != &o) impl_ = std::make_unique<impl>(*o.impl_);
     return *this;
 }
 
-void channel_tracker::absorb(const ring& polygon) {
+void channel_tracker::absorb(const ring& polygon, bool convex) {
     cgal_polygon p = to_cgal(polygon);
-    if (!p.is_simple())
+    if (!convex && !p.is_simple())
         throw error(errc::geometry_error, "channel update: the waterline polygon is not simple");
-    if (p.orientation() != CGAL::COUNTERCLOCKWISE) p.reverse_orientation();
-    impl_->set.join(p);
-    impl_->rebuild_from_set();
+    if (p.orientation() != CGAL::COUNTERCLOCKWISE) {
+        if (convex) throw error(errc::geometry_error, "channel update: a convex waterline must be counter-clockwise");
+        p.reverse_orientation();
+    }
+    impl_->add(p, polygon, convex);
 }
 
-const std::vector<polygon_with_holes>& channel_tracker::view() const noexcept { return impl_->view; }
-double channel_tracker::area() const noexcept { return impl_->area; }
+bool is_convex(const ring& r) { return r.size() >= 3 && to_cgal(r).is_convex(); }
+
+std::vector<polygon_with_holes> channel_tracker::view() const {
+    if (impl_->tiles.size() == 1) return impl_->tiles.begin()->second;
+    cgal_set set;
+    std::vector<cgal_pwh> all;
+    for (const auto& [k, v] : impl_->tiles) {
+        const auto pwhs = impl::to_cgal_pwhs(v);
+        all.insert(all.end(), pwhs.begin(), pwhs.end());
+    }
+    set.join(all.begin(), all.end());
+    return impl_->round_set(set, impl::box{0, 0, 0, 0});
+}
+
+const std::map<tile_key, std::vector<polygon_with_holes>>& channel_tracker::tiles() const noexcept { return impl_->tiles; }
+const std::vector<tile_key>& channel_tracker::changed() const noexcept { return impl_->changed; }
+double channel_tracker::tile_size() const noexcept { return impl_->tile; }
+vec2 channel_tracker::tile_origin() const noexcept { return {impl_->ox, impl_->oy}; }
+
+double channel_tracker::area() const noexcept {
+    double a = 0.0;
+    for (const auto& [k, v] : impl_->tiles)
+        for (const auto& p : v) {
+            a += signed_area(p.outer);
+            for (const auto& h : p.holes) a += signed_area(h);
+        }
+    return a;
+}
 
 std::size_t channel_tracker::vertex_count() const noexcept {
     std::size_t n = 0;
-    for (const auto& p : impl_->view) {
-        n += p.outer.size();
-        for (const auto& h : p.holes) n += h.size();
-    }
+    for (const auto& [k, v] : impl_->tiles)
+        for (const auto& p : v) {
+            n += p.outer.size();
+            for (const auto& h : p.holes) n += h.size();
+        }
     return n;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Channel tracker: the open-water + broken-ice region as a polygon set, maintained with CGAL's
 // exact Boolean operations. This header is CGAL-free; CGAL lives in channel.cpp only.
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -8,22 +10,44 @@
 
 namespace ihi::geometry {
 
+/// Key of a square tile (i, j) of side `tile_size`: cell [i h, (i+1) h) x [j h, (j+1) h).
+using tile_key = std::int64_t;
+inline tile_key make_tile_key(int i, int j) {
+    return (static_cast<std::int64_t>(i) << 32) | static_cast<std::uint32_t>(j);
+}
+inline int tile_i(tile_key k) { return static_cast<int>(k >> 32); }
+inline int tile_j(tile_key k) { return static_cast<int>(static_cast<std::uint32_t>(k & 0xffffffff)); }
+
+/// The channel is stored as the channel's intersections with square tiles, so that an update
+/// touches only the few tiles under the waterline and its cost does not grow with the distance
+/// sailed. With tile_size = 0 the channel is one polygon set (the reference implementation).
 class channel_tracker {
 public:
-    /// `initial`: disjoint simple polygons (CCW outer boundaries). `simplify_tol` [m]: vertices
-    /// closer than this to the line through their neighbours are removed after each union;
-    /// `min_hole_width` [m]: holes (islands of intact ice) thinner than this are dropped.
-    channel_tracker(const std::vector<ring>& initial, double simplify_tol, double min_hole_width);
+    /// `initial`: disjoint simple polygons (CCW outer boundaries). `tile_size` [m] (0 = no tiles).
+    /// `simplify_tol` [m]: vertices closer than this to the line through their neighbours are
+    /// removed after each union (never vertices on tile borders); `min_hole_width` [m]: holes
+    /// (islands of intact ice) thinner than this are dropped.
+    channel_tracker(const std::vector<ring>& initial, double tile_size, double simplify_tol, double min_hole_width,
+                    vec2 tile_origin = {});
     ~channel_tracker();
     channel_tracker(const channel_tracker&);
     channel_tracker& operator=(const channel_tracker&);
 
     /// channel <- channel U polygon (exact union), then the result is rounded to double,
     /// simplified and checked. Throws ihi::error{errc::geometry_error} on failure.
-    void absorb(const ring& polygon);
+    /// `convex`: the caller guarantees a convex counter-clockwise polygon (clipped to the tiles in
+    /// double precision instead of by an exact intersection).
+    void absorb(const ring& polygon, bool convex = false);
 
-    /// The channel after the last update, in double precision.
-    const std::vector<polygon_with_holes>& view() const noexcept;
+    /// The channel after the last update, in double precision, merged across tiles (an exact
+    /// union of the tiles: costly, for output).
+    std::vector<polygon_with_holes> view() const;
+    /// Per-tile views (channel intersected with each tile; tile-border edges are artificial).
+    const std::map<tile_key, std::vector<polygon_with_holes>>& tiles() const noexcept;
+    /// Tiles changed by the last absorb().
+    const std::vector<tile_key>& changed() const noexcept;
+    double tile_size() const noexcept;
+    vec2 tile_origin() const noexcept;
     double area() const noexcept;
     /// Total number of vertices of the view.
     std::size_t vertex_count() const noexcept;
@@ -35,6 +59,8 @@ private:
 
 /// CGAL orientation predicate on a ring (exact). True if counter-clockwise in (x, y) numbers.
 bool is_counterclockwise(const ring& r);
+/// CGAL convexity test (exact).
+bool is_convex(const ring& r);
 /// CGAL simplicity test (exact).
 bool is_simple(const ring& r);
 /// Signed area (shoelace) [m^2], positive for CCW.

@@ -102,7 +102,8 @@ double channel_edges::distance(const vec2& p, double cap) const noexcept {
     return d;
 }
 
-void clip_segment(const channel_edges& channel, const vec2& a, const vec2& b, double tol, double cap,
+template <class Index>
+void clip_segment(const Index& channel, const vec2& a, const vec2& b, double tol, double cap,
                   std::vector<contact_piece>& out) {
     const double xmin = std::min(a.x, b.x), xmax = std::max(a.x, b.x);
     const double ymin = std::min(a.y, b.y), ymax = std::max(a.y, b.y);
@@ -116,7 +117,7 @@ void clip_segment(const channel_edges& channel, const vec2& a, const vec2& b, do
     auto push = [&](double t) {
         if (t > 0.0 && t < 1.0 && nt < 64) ts[nt++] = t;
     };
-    channel.for_each_in_box(xmin, xmax, ymin, ymax, [&](const channel_edges::edge& e) {
+    channel.for_each_in_box(xmin, xmax, ymin, ymax, [&](const auto& e) {
         if (e.xmin > xmax || e.xmax < xmin || e.ymin > ymax || e.ymax < ymin) return;
         const double d1 = cross(e.a, e.b, a);
         const double d2 = cross(e.a, e.b, b);
@@ -155,6 +156,62 @@ void clip_segment(const channel_edges& channel, const vec2& a, const vec2& b, do
         }
         t_prev = t_next;
     }
+}
+
+template void clip_segment<channel_edges>(const channel_edges&, const vec2&, const vec2&, double, double,
+                                         std::vector<contact_piece>&);
+template void clip_segment<channel_index>(const channel_index&, const vec2&, const vec2&, double, double,
+                                          std::vector<contact_piece>&);
+
+void channel_index::update(const std::map<std::int64_t, std::vector<polygon_with_holes>>& tiles, double tile_size,
+                           const std::vector<std::int64_t>* changed, vec2 origin) {
+    tile_ = tile_size;
+    origin_ = origin;
+    auto build = [&](std::int64_t k, const std::vector<polygon_with_holes>& v) {
+        // Grid cells of about a twentieth of the tile (or automatic without tiles).
+        tiles_[k] = channel_edges(v, tile_ > 0.0 ? tile_ / 32.0 : 0.0);
+    };
+    if (!changed) {
+        tiles_.clear();
+        for (const auto& [k, v] : tiles) build(k, v);
+        return;
+    }
+    for (std::int64_t k : *changed) {
+        auto it = tiles.find(k);
+        if (it != tiles.end()) build(k, it->second);
+    }
+}
+
+std::vector<const channel_edges*> channel_index::tiles_over(double xmin, double xmax, double ymin, double ymax) const {
+    std::vector<const channel_edges*> out;
+    if (tile_ <= 0.0) {
+        for (const auto& [k, t] : tiles_) out.push_back(&t);
+        return out;
+    }
+    const int i0 = static_cast<int>(std::floor((xmin - origin_.x) / tile_)), i1 = static_cast<int>(std::floor((xmax - origin_.x) / tile_));
+    const int j0 = static_cast<int>(std::floor((ymin - origin_.y) / tile_)), j1 = static_cast<int>(std::floor((ymax - origin_.y) / tile_));
+    for (int i = i0; i <= i1; ++i)
+        for (int j = j0; j <= j1; ++j) {
+            auto it = tiles_.find((static_cast<std::int64_t>(i) << 32) | static_cast<std::uint32_t>(j));
+            if (it != tiles_.end()) out.push_back(&it->second);
+        }
+    return out;
+}
+
+bool channel_index::contains(const vec2& p) const noexcept {
+    // The tile holding p decides: its polygons are the channel within the tile.
+    const auto t = tiles_over(p.x, p.x, p.y, p.y);
+    for (const auto* e : t)
+        if (e->contains(p)) return true;
+    return false;
+}
+
+double channel_index::distance(const vec2& p, double cap) const noexcept {
+    // Tile-border edges lie in the closure of the channel, so for points outside the channel the
+    // nearest edge over all tiles is a real boundary edge.
+    double d = cap;
+    for (const auto* t : tiles_over(p.x - cap, p.x + cap, p.y - cap, p.y + cap)) d = std::min(d, t->distance(p, d));
+    return d;
 }
 
 }  // namespace ihi::geometry

@@ -1,6 +1,8 @@
 #pragma once
 // Contact clipping in double precision against a view of the channel (no CGAL here).
 #include <algorithm>
+#include <cstdint>
+#include <map>
 #include <vector>
 
 #include "ihi/geometry.hpp"
@@ -65,6 +67,28 @@ void channel_edges::for_each_in_box(double xmin, double xmax, double ymin, doubl
         }
 }
 
+/// The channel's edges indexed per tile (see channel_tracker): contains / distance / box queries
+/// routed to the tiles they touch; only changed tiles are re-indexed after an update.
+class channel_index {
+public:
+    channel_index() = default;
+    /// Re-indexes the tiles in `changed` (all tiles if `changed` is null).
+    void update(const std::map<std::int64_t, std::vector<polygon_with_holes>>& tiles, double tile_size,
+                const std::vector<std::int64_t>* changed, vec2 origin = {});
+    bool contains(const vec2& p) const noexcept;
+    double distance(const vec2& p, double cap) const noexcept;
+    template <class F>
+    void for_each_in_box(double xmin, double xmax, double ymin, double ymax, F&& f) const {
+        for (const auto* t : tiles_over(xmin, xmax, ymin, ymax)) t->for_each_in_box(xmin, xmax, ymin, ymax, f);
+    }
+
+private:
+    std::vector<const channel_edges*> tiles_over(double xmin, double xmax, double ymin, double ymax) const;
+    double tile_ = 0.0;
+    vec2 origin_;
+    std::map<std::int64_t, channel_edges> tiles_;
+};
+
 /// A part of a segment [a, b] that lies in intact ice: parameters t0 < t1 in [0, 1] and the
 /// penetration (distance to the channel boundary) at its ends and middle [m].
 struct contact_piece {
@@ -75,7 +99,8 @@ struct contact_piece {
 /// Splits segment [a, b] at its crossings with the channel boundary and returns the pieces that
 /// lie outside the channel by more than `tol` [m] (at their midpoint). Penetrations are capped at
 /// `cap` [m]. Appends to `out`.
-void clip_segment(const channel_edges& channel, const vec2& a, const vec2& b, double tol, double cap,
+template <class Index>
+void clip_segment(const Index& channel, const vec2& a, const vec2& b, double tol, double cap,
                   std::vector<contact_piece>& out);
 
 }  // namespace ihi::geometry

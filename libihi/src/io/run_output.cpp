@@ -386,7 +386,9 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                     {"segments_per_side", o.segments_per_side},
                     {"mean_segment_length_m", m.mean_segment_length()},
                     {"channel_update_distance", o.channel_update_distance},
-                    {"contact_tolerance", o.contact_tolerance}};
+                    {"contact_tolerance", o.contact_tolerance},
+                    {"channel_simplify", o.channel_simplify},
+                    {"channel_tile", o.channel_tile}};
     j["window"] = {{"steady_from_s", r.steady_from},
                    {"to_s", r.duration},
                    {"reason", "statistics start once the entry transient is over: by default after the hull has "

@@ -54,6 +54,7 @@ void read_options(io::table_reader& t, model_options& o) {
     number("channel_update_distance", {0.0, 10.0}, o.channel_update_distance);
     number("contact_tolerance", {1e-9, 0.1}, o.contact_tolerance);
     number("channel_simplify", {0.0, 1.0}, o.channel_simplify);
+    number("channel_tile", {0.0, 100.0}, o.channel_tile);
     t.finish();
 }
 
