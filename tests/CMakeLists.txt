@@ -32,6 +32,7 @@ ihi_add_test_executable(ihi_integration_tests integration
   simulation_test.cpp
   scaling_test.cpp
   convergence_test.cpp
+  manoeuvre_runs_test.cpp
   cli_test.cpp
 )
 add_dependencies(ihi_integration_tests ihi_cli)

@@ -69,3 +69,26 @@ TEST(Cli, HullGenerateAndCheck) {
     EXPECT_NE(c.output.find("ok"), std::string::npos);
     fs::remove(out);
 }
+
+TEST(Cli, RefusesToReplaceWhatIsNotARunDirectory) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_refuse";
+    fs::remove_all(dir);
+    fs::create_directories(dir / "precious");
+    std::ofstream(dir / "precious" / "thesis.tex") << "keep me";
+    std::ofstream(dir / "afile") << "keep me too";
+    const fs::path scen = dir / "s.toml";
+    std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
+                        << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 21\n[simulation]\ndt = 0.01\n"
+                        << "[output]\nsteady_from = 20\n";
+    for (const char* target : {"precious", "afile"}) {
+        const result r = run("run " + scen.string() + " -o " + (dir / target).string());
+        EXPECT_EQ(r.code, 1) << r.output;
+        EXPECT_NE(r.output.find("refusing to replace it"), std::string::npos) << r.output;
+    }
+    EXPECT_TRUE(fs::exists(dir / "precious" / "thesis.tex"));
+    EXPECT_TRUE(fs::is_regular_file(dir / "afile"));
+    // An earlier run directory is replaced.
+    EXPECT_EQ(run("run " + scen.string() + " -o " + (dir / "out").string()).code, 0);
+    EXPECT_EQ(run("run " + scen.string() + " -o " + (dir / "out").string()).code, 0);
+    fs::remove_all(dir);
+}

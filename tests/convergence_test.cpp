@@ -46,3 +46,31 @@ TEST(Convergence, ReferenceEveryStepChannelUpdateAgreesWithDefault) {
     EXPECT_LT(rel(ra.total.X.mean, rb.total.X.mean), 0.01);
     EXPECT_GT(rb.channel_updates, 3 * ra.channel_updates);
 }
+
+TEST(Convergence, TurnAgreesWithTheStraightforwardExactReference) {
+    // Reference: the channel absorbs the waterline after every step, one polygon set (no tiles).
+    // Default: absorption every 0.5 segment of travel, tiles of one ship length. Within 1 %.
+    scenario a = test::straight_scenario(0.6, 16.0, 8.0);
+    a.manoeuvre = make_constant_radius(0.6, 10.0, 0.0, turn_direction::starboard);
+    scenario ref = a;
+    ref.model.options.channel_update_distance = 0.0;
+    ref.model.options.channel_tile = 0.0;
+    const run_result ra = run_scenario(a), rr = run_scenario(ref);
+    EXPECT_LT(rel(ra.total.X.mean, rr.total.X.mean), 0.01) << ra.total.X.mean << " vs " << rr.total.X.mean;
+    EXPECT_LT(rel(ra.total.Y.mean, rr.total.Y.mean), 0.01) << ra.total.Y.mean << " vs " << rr.total.Y.mean;
+    EXPECT_LT(rel(ra.total.N.mean, rr.total.N.mean), 0.01) << ra.total.N.mean << " vs " << rr.total.N.mean;
+}
+
+TEST(Convergence, TurnWithHalvedDtAndDoubledSegments) {
+    scenario a = test::straight_scenario(0.3, 40.0, 20.0);
+    a.manoeuvre = make_constant_radius(0.3, 10.0, 0.0, turn_direction::starboard);
+    scenario b = a, c = a;
+    b.model.dt /= 2;
+    c.model.options.segments_per_side *= 2;
+    const run_result ra = run_scenario(a), rb = run_scenario(b), rc = run_scenario(c);
+    for (const run_result* r : {&rb, &rc}) {
+        EXPECT_LT(rel(r->total.X.mean, ra.total.X.mean), 0.02) << r->total.X.mean << " vs " << ra.total.X.mean;
+        EXPECT_LT(rel(r->total.Y.mean, ra.total.Y.mean), 0.02) << r->total.Y.mean << " vs " << ra.total.Y.mean;
+        EXPECT_LT(rel(r->total.N.mean, ra.total.N.mean), 0.02) << r->total.N.mean << " vs " << ra.total.N.mean;
+    }
+}

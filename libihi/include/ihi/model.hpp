@@ -82,10 +82,10 @@ struct model_options {
     int segments_per_side = 60;           ///< waterline segments per side after resampling
     /// The channel absorbs the waterline once the hull has moved this fraction of the mean
     /// segment length since the last absorption; 0 = every step (the reference implementation).
-    double channel_update_distance = 0.25;
+    double channel_update_distance = 0.5;
     /// A waterline piece is in intact ice only if it lies outside the channel by more than this
     /// fraction of the mean segment length (guards against exact-boundary noise) [-].
-    double contact_tolerance = 1e-3;
+    double contact_tolerance = 1e-5;
     /// Channel boundary simplification tolerance, fraction of the contact tolerance [-].
     double channel_simplify = 0.1;
     /// Side of the square tiles the channel is stored in, in waterline lengths; 0 = one polygon

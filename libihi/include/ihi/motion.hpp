@@ -2,6 +2,7 @@
 /// @file motion.hpp  Prescribed manoeuvres: pose and body velocities as functions of time.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ihi/geometry.hpp"
@@ -25,6 +26,8 @@ public:
     virtual std::string type() const = 0;
     /// Representative speed through the ice [m/s] (used for default windows and checks).
     virtual double nominal_speed() const = 0;
+    /// The manoeuvre's parameters as (name with unit, value) pairs, for summaries.
+    virtual std::vector<std::pair<std::string, double>> parameters() const { return {}; }
 };
 
 /// Straight ahead at constant speed from `start`: x = x0 + V t cos(psi0), y = y0 + V t sin(psi0).

@@ -12,6 +12,7 @@ namespace ihi {
 struct output_def {
     double steady_from = 0.0;  ///< start of the statistics window [s]
     int timeseries_every = 1;  ///< write every n-th step to timeseries.csv [-]
+    std::string steady_reason = "set by the caller";  ///< why the window starts where it does
     double snapshot_every = 0.0;  ///< channel outline snapshots in channel.json/svg every this many s; 0 = none
 };
 

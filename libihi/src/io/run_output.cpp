@@ -389,10 +389,28 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                     {"contact_tolerance", o.contact_tolerance},
                     {"channel_simplify", o.channel_simplify},
                     {"channel_tile", o.channel_tile}};
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [k, v] : s.manoeuvre->parameters()) params[k] = v;
+    j["scenario"]["manoeuvre_parameters"] = params;
+    // Mean kinematics over the steady window.
+    {
+        double su = 0, sv = 0, sr = 0, sb = 0;
+        std::size_t n = 0;
+        for (const auto& row : st.rec.rows) {
+            if (row.t < r.steady_from || row.t <= 0.0) continue;
+            su += row.s.velocity.u;
+            sv += row.s.velocity.v;
+            sr += row.s.velocity.r;
+            sb += drift_angle(row.s.velocity);
+            ++n;
+        }
+        const double k = n ? 1.0 / static_cast<double>(n) : 0.0;
+        j["kinematics"] = {{"u_mps", su * k}, {"v_mps", sv * k}, {"r_radps", sr * k}, {"drift_rad", sb * k},
+                           {"note", "means over the steady window; drift = atan2(-v, u)"}};
+    }
     j["window"] = {{"steady_from_s", r.steady_from},
                    {"to_s", r.duration},
-                   {"reason", "statistics start once the entry transient is over: by default after the hull has "
-                              "travelled 1.5 waterline lengths into the ice"}};
+                   {"reason", s.output.steady_reason}};
     j["loads"] = {{"breaking", force_json(r.breaking)},
                   {"clearing", force_json(r.clearing)},
                   {"buoyancy", force_json(r.buoyancy)},
@@ -430,6 +448,13 @@ run_result run_scenario_to_directory(const scenario& s, const std::string& out_d
     const fs::path target = fs::absolute(fs::path(out_dir)).lexically_normal();
     const fs::path parent = target.parent_path();
     std::error_code ec;
+    // Never replace anything but an earlier ihi run directory.
+    if (fs::exists(fs::symlink_status(target))) {
+        if (!fs::is_directory(fs::symlink_status(target)))
+            throw error(errc::io_error, target.string() + ": exists and is not a directory (refusing to replace it)");
+        if (!fs::is_empty(target) && !fs::exists(target / "summary.json"))
+            throw error(errc::io_error, target.string() + ": exists and is not an ihi run directory (no summary.json; refusing to replace it)");
+    }
     fs::create_directories(parent, ec);
     if (!fs::is_directory(parent))
         throw error(errc::io_error, parent.string() + ": cannot create the output's parent directory");

@@ -191,8 +191,11 @@ scenario load_scenario(const std::string& path) {
     // [output]
     const double L = s.model.hull.length;
     s.output.steady_from = V > 0 ? (1.5 * L + s.model.initial_channel.edge_gap + s.model.initial_channel.dock_length) / V : 0.0;
+    s.output.steady_reason = "default: after the hull has travelled 1.5 waterline lengths into the ice (the entry transient)";
     if (auto out = r.optional_table("output")) {
         const toml::node* sf = out->raw().get("steady_from");
+        if (sf) s.output.steady_reason = "set in the scenario file";
+        if (auto why = out->optional_string("steady_reason")) s.output.steady_reason = *why;
         s.output.steady_from = out->number_or("steady_from", {0.0, 1e7}, s.output.steady_from);
         s.output.timeseries_every = static_cast<int>(out->optional_integer("timeseries_every", 1, 1000000).value_or(1));
         s.output.snapshot_every = out->number_or("snapshot_every", {0.0, 1e7}, 0.0);

@@ -100,6 +100,7 @@ public:
     }
     std::string type() const override { return name_; }
     double nominal_speed() const override { return std::abs(u_); }
+    std::vector<std::pair<std::string, double>> parameters() const override { return {{"speed_mps", std::abs(u_)}}; }
 
 private:
     double u_;
@@ -120,6 +121,9 @@ public:
     }
     std::string type() const override { return "constant_radius"; }
     double nominal_speed() const override { return V_; }
+    std::vector<std::pair<std::string, double>> parameters() const override {
+        return {{"speed_mps", V_}, {"radius_m", R_}, {"drift_rad", drift_}, {"turn_sign", sign_}, {"yaw_rate_radps", sign_ * V_ / R_}};
+    }
 
 private:
     double V_, R_, drift_, sign_;
@@ -146,6 +150,9 @@ public:
     }
     std::string type() const override { return yaw_ ? "pure_yaw" : "pure_sway"; }
     double nominal_speed() const override { return U_; }
+    std::vector<std::pair<std::string, double>> parameters() const override {
+        return {{"speed_mps", U_}, {"amplitude_m", A_}, {"period_s", two_pi / w_}};
+    }
 
 private:
     double U_, A_, w_;
