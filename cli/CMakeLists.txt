@@ -1,6 +1,6 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
-add_executable(ihi_cli main.cpp)
+add_executable(ihi_cli main.cpp bench.cpp)
 set_target_properties(ihi_cli PROPERTIES OUTPUT_NAME ihi)
 target_link_libraries(ihi_cli PRIVATE ihi::ihi CLI11::CLI11 fmt::fmt)
 ihi_enable_warnings(ihi_cli)

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "bench.hpp"
 #include "ihi/ihi.hpp"
 
 namespace {
@@ -79,6 +80,13 @@ int main(int argc, char** argv) {
     std::string check_path;
     check->add_option("hull", check_path, "hull file")->required();
 
+    auto* bench = app.add_subcommand("bench", "step cost on three paths (median / p99 per step, real-time factor, memory)");
+    bool bench_quick = false;
+    std::string bench_json = "bench.json", bench_hull = "hulls/terry_fox_model.toml";
+    bench->add_flag("--quick", bench_quick, "10 000 steps per path instead of 100 000");
+    bench->add_option("-o,--output", bench_json, "JSON file to write (default bench.json)");
+    bench->add_option("--hull", bench_hull, "hull file (default hulls/terry_fox_model.toml)");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) {
@@ -105,6 +113,8 @@ int main(int argc, char** argv) {
             ihi::save_hull(h, hull_out, header);
             fmt::print("wrote {} ({} nodes per side, L {:.4g} m, B {:.4g} m, T {:.4g} m, mass {:.4g} kg)\n", hull_out,
                        h.starboard.size(), h.length, h.beam, h.draught, h.mass);
+        } else if (*bench) {
+            return run_bench(bench_hull, bench_quick, bench_json);
         } else if (*check) {
             const ihi::hull_def h = ihi::load_hull(check_path);
             fmt::print("{}: {} nodes per side, L {:.4g} m, B {:.4g} m, T {:.4g} m, mass {:.4g} kg, Iz {:.4g} kg m^2: ok\n", h.name,

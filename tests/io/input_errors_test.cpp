@@ -132,3 +132,41 @@ starboard = [
         }
     }
 }
+
+TEST(InputErrors, EveryManoeuvreTypeLoadsFromAScenario) {
+    const std::string table = write_temp("ihi_table.csv", "t_s,u_mps,v_mps,r_degps\n0,0.3,0,0\n100,0.3,0,1.0\n");
+    const std::string base = with_hull(good_scenario);
+    const std::string common = replace(base, "type = \"straight\"\nspeed = 0.3\n", "TYPE");
+    const std::vector<std::pair<std::string, std::string>> cases{
+        {"constant_radius", "type = \"constant_radius\"\nspeed = 0.3\nradius = 10.0\ndrift_deg = 5.0\nturn = \"port\"\n"},
+        {"pure_sway", "type = \"pure_sway\"\nspeed = 0.6\namplitude = 2.5\nperiod = 200.0\n"},
+        {"pure_yaw", "type = \"pure_yaw\"\nspeed_kn = 1.0\namplitude = 2.5\nperiod = 200.0\n"},
+        {"star", "type = \"star\"\nspeed = 0.2\nleg_duration = 30.0\nheading_change_deg = 45.0\nlegs = 2\n"},
+        {"velocity_table", "type = \"table\"\nfile = \"" + table + "\"\n"},
+        {"sequence", "type = \"sequence\"\n[[manoeuvre.leg]]\ntype = \"straight\"\nspeed = 0.3\nduration = 10.0\n"
+                     "[[manoeuvre.leg]]\ntype = \"constant_radius\"\nspeed = 0.3\nradius = 10.0\nduration = 30.0\ntransition = 3.0\n"},
+    };
+    for (const auto& [expect, text] : cases) {
+        std::string content = common;
+        // The sequence's leg tables must come last in [manoeuvre]: put the manoeuvre at the end.
+        content = replace(content, "[manoeuvre]\nTYPEduration = 40.0\n", "");
+        content += "[manoeuvre]\nduration = 40.0\n" + text;
+        const std::string p = write_temp("ihi_manoeuvre_" + expect + ".toml", content);
+        try {
+            const scenario s = load_scenario(p);
+            EXPECT_EQ(s.manoeuvre->type(), expect) << p;
+        } catch (const error& e) {
+            ADD_FAILURE() << expect << ": " << e.what();
+        }
+    }
+    // A leg with an unknown key names the leg.
+    std::string bad = replace(common, "[manoeuvre]\nTYPEduration = 40.0\n", "");
+    bad += "[manoeuvre]\nduration = 40.0\ntype = \"sequence\"\n[[manoeuvre.leg]]\ntype = \"straight\"\nspeed = 0.3\nduration = 10.0\nradius = 3.0\n";
+    const std::string p = write_temp("ihi_manoeuvre_badleg.toml", bad);
+    try {
+        load_scenario(p);
+        ADD_FAILURE() << "no error";
+    } catch (const error& e) {
+        EXPECT_NE(std::string(e.what()).find("manoeuvre.leg[1].radius: unknown key"), std::string::npos) << e.what();
+    }
+}

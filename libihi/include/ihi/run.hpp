@@ -49,4 +49,10 @@ run_result run_scenario(const scenario& s, const progress_fn& progress = {});
 run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir,
                                      const progress_fn& progress = {});
 
+/// Runs many scenarios in parallel, one simulation per thread (no shared mutable state: each
+/// run builds its own model and simulation). `threads` <= 0 uses every hardware thread.
+/// Results are in the order of `scenarios` and identical to running them one by one.
+/// The first failure is rethrown after all threads have stopped.
+std::vector<run_result> run_sweep(const std::vector<scenario>& scenarios, int threads = 0);
+
 }  // namespace ihi

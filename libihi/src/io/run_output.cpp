@@ -1,6 +1,10 @@
 // Running a scenario and writing its run directory (DESIGN.md §5 "Outputs of ihi run").
 #include <chrono>
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -443,6 +447,33 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
 }  // namespace
 
 run_result run_scenario(const scenario& s, const progress_fn& progress) { return execute(s, progress).result; }
+
+std::vector<run_result> run_sweep(const std::vector<scenario>& scenarios, int threads) {
+    std::vector<run_result> out(scenarios.size());
+    if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, scenarios.size())));
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::exception_ptr first;
+    std::mutex first_mutex;
+    auto worker = [&] {
+        for (std::size_t i = next++; i < scenarios.size() && !failed; i = next++) {
+            try {
+                out[i] = run_scenario(scenarios[i]);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(first_mutex);
+                if (!first) first = std::current_exception();
+                failed = true;
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    if (first) std::rethrow_exception(first);
+    return out;
+}
 
 run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir, const progress_fn& progress) {
     const fs::path target = fs::absolute(fs::path(out_dir)).lexically_normal();

@@ -1,0 +1,117 @@
+// `ihi bench`: step cost of the Terry Fox model on three paths (issue 5), public API only.
+#include "bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "ihi/ihi.hpp"
+
+namespace {
+
+double rss_mb() {
+    std::ifstream in("/proc/self/status");
+    std::string key;
+    while (in >> key) {
+        if (key == "VmRSS:") {
+            double kb = 0;
+            in >> kb;
+            return kb / 1024.0;
+        }
+        std::getline(in, key);
+    }
+    return 0.0;
+}
+
+double percentile(std::vector<double> v, double p) {
+    if (v.empty()) return 0.0;
+    const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size()) - 1, std::ceil(p * static_cast<double>(v.size())) - 1));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+}
+
+struct path_result {
+    std::string name;
+    long steps = 0;
+    double median_us = 0, p99_us = 0, mean_us = 0, first_median_us = 0, last_median_us = 0;
+    double rtf = 0, rss_start_mb = 0, rss_end_mb = 0;
+    double X = 0, Y = 0, N = 0;
+};
+
+path_result bench_path(const std::string& name, const ihi::model_def& def, std::shared_ptr<const ihi::motion> m, long steps) {
+    auto model = ihi::make_model(def);
+    path_result r;
+    r.name = name;
+    r.steps = steps;
+    r.rss_start_mb = rss_mb();
+    ihi::simulation sim(model, std::move(m));
+    std::vector<double> us(static_cast<std::size_t>(steps));
+    double sx = 0, sy = 0, sn = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) {
+        const auto a = std::chrono::steady_clock::now();
+        sim.step();
+        const auto b = std::chrono::steady_clock::now();
+        us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(b - a).count();
+        sx += sim.forces().total.X;
+        sy += sim.forces().total.Y;
+        sn += sim.forces().total.N;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.rss_end_mb = rss_mb();
+    r.median_us = percentile(us, 0.5);
+    r.p99_us = percentile(us, 0.99);
+    double total = 0;
+    for (double u : us) total += u;
+    r.mean_us = total / static_cast<double>(steps);
+    const auto tenth = static_cast<std::ptrdiff_t>(steps / 10);
+    r.first_median_us = percentile(std::vector<double>(us.begin(), us.begin() + tenth), 0.5);
+    r.last_median_us = percentile(std::vector<double>(us.end() - tenth, us.end()), 0.5);
+    r.rtf = static_cast<double>(steps) * def.dt / wall;
+    r.X = sx / static_cast<double>(steps);
+    r.Y = sy / static_cast<double>(steps);
+    r.N = sn / static_cast<double>(steps);
+    return r;
+}
+
+}  // namespace
+
+int run_bench(const std::string& hull_path, bool quick, const std::string& json_path) {
+    ihi::model_def def;
+    def.hull = ihi::load_hull(hull_path);
+    def.dt = 0.01;
+    const long steps = quick ? 10000 : 100000;
+    fmt::print("ihi bench: Terry Fox model ({}), {} segments per side, dt = {} s, {} steps per path, one thread\n", hull_path,
+               def.options.segments_per_side, def.dt, steps);
+    std::vector<path_result> results;
+    results.push_back(bench_path("straight 0.3 m/s", def, ihi::make_straight(0.3), steps));
+    results.push_back(bench_path("R = 10 m, 0.3 m/s", def, ihi::make_constant_radius(0.3, 10.0, 0.0, ihi::turn_direction::starboard), steps));
+    results.push_back(bench_path("pure sway 0.6 m/s, 2.5 m, 200 s", def, ihi::make_pure_sway(0.6, 2.5, 200.0), steps));
+    fmt::print("{:<34} {:>10} {:>10} {:>10} {:>16} {:>8} {:>12}\n", "path", "median us", "p99 us", "mean us", "last/first 10%", "RTF", "RSS MB");
+    for (const auto& r : results)
+        fmt::print("{:<34} {:>10.1f} {:>10.1f} {:>10.1f} {:>16.3f} {:>8.0f} {:>5.1f}->{:<5.1f}\n", r.name, r.median_us, r.p99_us, r.mean_us,
+                   r.last_median_us / r.first_median_us, r.rtf, r.rss_start_mb, r.rss_end_mb);
+    std::string j = "{\n  \"hull\": \"" + hull_path + "\",\n  \"steps_per_path\": " + std::to_string(steps) + ",\n  \"dt_s\": 0.01,\n  \"paths\": [\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        const auto& r = results[i];
+        j += fmt::format(
+            "    {{\"name\": \"{}\", \"median_us\": {:.3f}, \"p99_us\": {:.3f}, \"mean_us\": {:.3f}, \"first10_median_us\": {:.3f}, "
+            "\"last10_median_us\": {:.3f}, \"real_time_factor\": {:.2f}, \"rss_start_MB\": {:.2f}, \"rss_end_MB\": {:.2f}, "
+            "\"mean_X_N\": {:.6g}, \"mean_Y_N\": {:.6g}, \"mean_N_Nm\": {:.6g}}}{}\n",
+            r.name, r.median_us, r.p99_us, r.mean_us, r.first_median_us, r.last_median_us, r.rtf, r.rss_start_mb, r.rss_end_mb, r.X, r.Y,
+            r.N, i + 1 < results.size() ? "," : "");
+    }
+    j += "  ]\n}\n";
+    if (!json_path.empty()) {
+        std::ofstream out(json_path);
+        out << j;
+        if (!out) throw ihi::error(ihi::errc::io_error, json_path + ": cannot write");
+        fmt::print("wrote {}\n", json_path);
+    }
+    return 0;
+}
