@@ -175,3 +175,22 @@ TEST(Simulation, SameScenarioTwiceGivesByteIdenticalOutputs) {
     EXPECT_EQ(entries, 2);
     fs::remove_all(base);
 }
+
+TEST(Simulation, SweepOnTwoThreadsEqualsSerialRuns) {
+    // 8 simulations (speeds, radii, drifts) on 2 threads: bit-identical to one by one.
+    std::vector<scenario> runs;
+    for (int i = 0; i < 8; ++i) {
+        scenario s = test::straight_scenario(0.2 + 0.05 * i, 12.0, 6.0);
+        if (i % 2) s.manoeuvre = make_constant_radius(0.2 + 0.05 * i, 10.0 + i, units::deg_to_rad(2.0 * i), turn_direction::port);
+        runs.push_back(s);
+    }
+    const std::vector<run_result> par = run_sweep(runs, 2);
+    ASSERT_EQ(par.size(), runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const run_result ser = run_scenario(runs[i]);
+        EXPECT_EQ(par[i].total.X.mean, ser.total.X.mean) << i;
+        EXPECT_EQ(par[i].total.Y.mean, ser.total.Y.mean) << i;
+        EXPECT_EQ(par[i].total.N.mean, ser.total.N.mean) << i;
+        EXPECT_EQ(par[i].total.N.p95, ser.total.N.p95) << i;
+    }
+}

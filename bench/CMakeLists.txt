@@ -1,0 +1,6 @@
+find_package(benchmark CONFIG REQUIRED)
+add_executable(ihi_micro_bench micro_bench.cpp)
+target_include_directories(ihi_micro_bench PRIVATE ${PROJECT_SOURCE_DIR}/libihi/src)
+target_link_libraries(ihi_micro_bench PRIVATE ihi::ihi benchmark::benchmark_main)
+target_compile_definitions(ihi_micro_bench PRIVATE IHI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ihi_enable_warnings(ihi_micro_bench)
