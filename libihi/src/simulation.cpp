@@ -73,6 +73,7 @@ struct simulation::impl {
     contact_summary contact;
     ring wl_earth;           // waterline at the current pose
     ring wl_at_update;       // waterline at the last channel absorption
+    ring wl_absorb;          // scratch: the (inflated) waterline handed to the channel
     double update_distance;  // [m]
     double tol;              // contact tolerance [m]
     bottom_patch bottom_ahead, bottom_astern;
@@ -133,6 +134,24 @@ struct simulation::impl {
         for (std::size_t i = 0; i < body.size(); ++i) wl_earth[i] = to_earth(state.pose, body[i]);
     }
 
+    // The waterline to absorb, scaled about the centre of mass by 1 + s with s a few 1e-9 that
+    // cycles with the update count. Consecutive waterlines of a straight run have exactly
+    // collinear, overlapping sides; exact Boolean operations on such overlaps fall back from
+    // interval filters to exact rational arithmetic (measured: most of the update cost). The
+    // scaled polygon contains the waterline and differs from it by < 1e-8 of its size, far
+    // below the contact tolerance, so no contact changes.
+    const ring& inflated_waterline() {
+        const double s = 1.0 + 2e-9 * static_cast<double>(1 + updates % 5);
+        const double c = std::cos(state.pose.psi), sn = std::sin(state.pose.psi);
+        const ring& body = m->waterline();
+        wl_absorb.resize(body.size());
+        for (std::size_t i = 0; i < body.size(); ++i) {
+            const double bx = body[i].x * s, by = body[i].y * s;
+            wl_absorb[i] = {state.pose.x + c * bx - sn * by, state.pose.y + sn * bx + c * by};
+        }
+        return wl_absorb;
+    }
+
     [[noreturn]] void fail(const char* stage, const std::string& what) {
         poisoned = true;
         throw error(errc::simulation_error, fmt::format("step {} (t = {:g} s): {}: {}", k, k * m->dt(), stage, what));
@@ -154,7 +173,7 @@ struct simulation::impl {
         f = {};
         contact = {};
         double flux[2] = {0.0, 0.0};  // broken-ice area flux per side [m^2/s]: port, starboard
-        const double cap = 4.0 * m->mean_segment_length();
+        const double cap = 1.0 * m->mean_segment_length();  // penetrations are recorded up to one segment
         const auto& segs = m->segments();
         for (std::size_t i = 0; i < segs.size(); ++i) {
             const hull_segment& sg = segs[i];
@@ -287,7 +306,7 @@ struct simulation::impl {
         for (std::size_t i = 0; i < wl_earth.size(); ++i)
             moved = std::max(moved, std::hypot(wl_earth[i].x - wl_at_update[i].x, wl_earth[i].y - wl_at_update[i].y));
         if (moved < update_distance || moved == 0.0) return;
-        channel.absorb(wl_earth, convex);
+        channel.absorb(inflated_waterline(), convex);
         wl_at_update = wl_earth;
         edges.update(channel.tiles(), channel.tile_size(), &channel.changed(), channel.tile_origin());
         ++updates;
