@@ -1,5 +1,7 @@
 // The `ihi` command-line tool. Uses the public C++ API only.
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <unistd.h>
@@ -11,6 +13,9 @@
 #include "ihi/ihi.hpp"
 
 namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
 
 int exit_code(const ihi::error& e) { return e.code() == ihi::errc::invalid_input ? 2 : 1; }
 
@@ -91,7 +96,9 @@ int main(int argc, char** argv) {
     try {
         if (*run) {
             const ihi::scenario s = ihi::load_scenario(scenario_path);
-            const ihi::run_result r = ihi::run_scenario_to_directory(s, out_dir, make_progress(quiet));
+            std::signal(SIGINT, on_signal);
+            std::signal(SIGTERM, on_signal);
+            const ihi::run_result r = ihi::run_scenario_to_directory(s, out_dir, make_progress(quiet), &g_stop);
             if (!quiet) {
                 print_result(s, r);
                 fmt::print("output     {}\n", out_dir);
@@ -121,6 +128,10 @@ int main(int argc, char** argv) {
                        h.starboard.size(), h.length, h.beam, h.draught, h.mass, h.yaw_inertia);
         }
     } catch (const ihi::error& e) {
+        if (e.code() == ihi::errc::interrupted) {
+            fmt::print(stderr, "\nihi: {}: no output written to {}\n", e.what(), out_dir);
+            return 130;
+        }
         fmt::print(stderr, "ihi: {}\n", e.what());
         return exit_code(e);
     } catch (const std::exception& e) {

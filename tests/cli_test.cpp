@@ -92,3 +92,45 @@ TEST(Cli, RefusesToReplaceWhatIsNotARunDirectory) {
     EXPECT_EQ(run("run " + scen.string() + " -o " + (dir / "out").string()).code, 0);
     fs::remove_all(dir);
 }
+
+TEST(Cli, InterruptedRunLeavesNoOutput) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_sigint";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path scen = dir / "long.toml";
+    std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
+                        << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 100000\n[simulation]\ndt = 0.01\n";
+    for (const char* sig : {"INT", "TERM"}) {
+        const fs::path out = dir / (std::string("out_") + sig);
+        // Start the run, signal it after a second, collect its exit code.
+        const std::string cmd = std::string(IHI_CLI_PATH) + " run " + scen.string() + " -o " + out.string() + " -q 2> " +
+                                (dir / "err.txt").string() + " & pid=$!; sleep 1; kill -" + sig + " $pid; wait $pid; echo $? > " +
+                                (dir / "code.txt").string();
+        ASSERT_EQ(std::system(("bash -c '" + cmd + "'").c_str()), 0);
+        std::ifstream code(dir / "code.txt"), err(dir / "err.txt");
+        int c = -1;
+        code >> c;
+        std::string msg((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+        EXPECT_EQ(c, 130) << sig << ": " << msg;
+        EXPECT_NE(msg.find("interrupted at t = "), std::string::npos) << msg;
+        EXPECT_NE(msg.find("no output written"), std::string::npos) << msg;
+        EXPECT_FALSE(fs::exists(out)) << sig;
+        for (const auto& e : fs::directory_iterator(dir))
+            EXPECT_EQ(e.path().filename().string().find(".out_"), std::string::npos) << "left behind: " << e.path();
+    }
+    fs::remove_all(dir);
+}
+
+TEST(Cli, UnwritableDestinationIsAClearError) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_unwritable";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "a_file") << "x";
+    const fs::path scen = dir / "s.toml";
+    std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
+                        << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 21\n[simulation]\ndt = 0.01\n[output]\nsteady_from = 20\n";
+    const result r = run("run " + scen.string() + " -o " + (dir / "a_file" / "out").string());
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot create the output's parent directory"), std::string::npos) << r.output;
+    fs::remove_all(dir);
+}

@@ -14,6 +14,7 @@ const char* to_string(errc code) noexcept {
         case errc::simulation_error: return "simulation_error";
         case errc::io_error: return "io_error";
         case errc::illegal_state: return "illegal_state";
+        case errc::interrupted: return "interrupted";
     }
     return "unknown";
 }

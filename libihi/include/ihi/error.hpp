@@ -12,6 +12,7 @@ enum class errc {
     simulation_error,    ///< non-finite state or loads; the simulation refuses further steps
     io_error,            ///< a file could not be read or written
     illegal_state,       ///< a call in the wrong order (e.g. step() on a poisoned simulation)
+    interrupted,         ///< the caller asked the run to stop (e.g. SIGINT); nothing was written
 };
 
 /// Name of an error code, e.g. "invalid_input".

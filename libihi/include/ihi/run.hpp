@@ -1,5 +1,6 @@
 #pragma once
 /// @file run.hpp  Running a scenario to completion and writing the run directory.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -46,8 +47,10 @@ run_result run_scenario(const scenario& s, const progress_fn& progress = {});
 /// waterline_loads.csv, channel.json, channel.svg). Files are written into a temporary sibling
 /// directory that is renamed to `out_dir` only when complete; an existing `out_dir` is replaced
 /// only then. Throws ihi::error{errc::io_error} if the directory cannot be written.
+/// `cancel` (may be null) is polled every step: when it becomes true the run stops with
+/// ihi::error{errc::interrupted} and nothing is written (an earlier run directory is kept).
 run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir,
-                                     const progress_fn& progress = {});
+                                     const progress_fn& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 /// Runs many scenarios in parallel, one simulation per thread (no shared mutable state: each
 /// run builds its own model and simulation). `threads` <= 0 uses every hardware thread.

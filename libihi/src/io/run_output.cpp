@@ -69,7 +69,7 @@ struct run_state {
     std::vector<width_sample> widths;  // channel width along the track
 };
 
-run_state execute(const scenario& s, const progress_fn& progress) {
+run_state execute(const scenario& s, const progress_fn& progress, const std::atomic<bool>* cancel = nullptr) {
     validate_scenario(s);
     auto m = make_model(s.model);
     simulation sim(m, s.manoeuvre);
@@ -79,13 +79,15 @@ run_state execute(const scenario& s, const progress_fn& progress) {
     const double dt = m->dt();
     const auto n_steps = static_cast<std::int64_t>(std::llround(s.duration / dt));
     const auto steady_k = static_cast<std::int64_t>(std::ceil(s.output.steady_from / dt - 1e-9));
-    rec.rows.reserve(static_cast<std::size_t>(n_steps + 1));
+    rec.rows.reserve(static_cast<std::size_t>(std::min<std::int64_t>(n_steps + 1, 1000000)));
     rec.rows.push_back({0.0, sim.state(), sim.forces(), sim.contact()});
     const std::int64_t snap_every =
         s.output.snapshot_every > 0 ? std::max<std::int64_t>(1, std::llround(s.output.snapshot_every / dt)) : 0;
     const auto t0 = std::chrono::steady_clock::now();
     std::int64_t last_progress = -1;
     for (std::int64_t k = 1; k <= n_steps; ++k) {
+        if (cancel && cancel->load(std::memory_order_relaxed))
+            throw error(errc::interrupted, fmt::format("interrupted at t = {:g} s of {:g} s", static_cast<double>(k - 1) * dt, s.duration));
         sim.step();
         rec.rows.push_back({static_cast<double>(k) * dt, sim.state(), sim.forces(), sim.contact()});
         if (k >= steady_k) {
@@ -475,7 +477,8 @@ std::vector<run_result> run_sweep(const std::vector<scenario>& scenarios, int th
     return out;
 }
 
-run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir, const progress_fn& progress) {
+run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir, const progress_fn& progress,
+                                     const std::atomic<bool>* cancel) {
     const fs::path target = fs::absolute(fs::path(out_dir)).lexically_normal();
     const fs::path parent = target.parent_path();
     std::error_code ec;
@@ -491,7 +494,7 @@ run_result run_scenario_to_directory(const scenario& s, const std::string& out_d
         throw error(errc::io_error, parent.string() + ": cannot create the output's parent directory");
     // Run first (bad input fails before anything is written), then write into a temporary
     // sibling and rename it into place when complete.
-    const run_state st = execute(s, progress);
+    const run_state st = execute(s, progress, cancel);
     const auto m = make_model(s.model);
     const fs::path tmp = parent / fmt::format(".{}.incomplete-{}", target.filename().string(), ::getpid());
     fs::remove_all(tmp, ec);

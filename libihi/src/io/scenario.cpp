@@ -85,11 +85,20 @@ std::shared_ptr<const motion> read_motion(io::table_reader& t, const fs::path& b
         if (!v && !kn) t.fail("speed", "missing required key (allowed: (0, 20] m/s, or speed_kn)");
         return v ? *v : units::kn_to_mps(*kn);
     };
+    // Errors of the motion builders read "manoeuvre.KEY: problem": report them at KEY.
     auto guarded = [&](const char* key, auto make) {
         try {
             return make();
         } catch (const error& e) {
-            t.fail(key, e.what());
+            std::string msg = e.what(), k = key;
+            const std::string prefix = "manoeuvre.";
+            const auto colon = msg.find(": ");
+            if (msg.rfind(prefix, 0) == 0 && colon != std::string::npos) {
+                k = msg.substr(prefix.size(), colon - prefix.size());
+                msg = msg.substr(colon + 2);
+            }
+            if (const toml::node* n = t.raw().get(k)) t.fail_node(*n, k, msg);
+            t.fail(k, msg);
         }
     };
     std::shared_ptr<const motion> m;

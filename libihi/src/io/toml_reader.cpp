@@ -194,9 +194,12 @@ const toml::array* table_reader::optional_array(const std::string& key) {
 }
 
 void table_reader::finish() const {
+    // Every key this reader asked for is an allowed key; anything else is a typo or a stray.
+    std::string allowed;
+    for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
     for (const auto& [k, v] : *table_) {
         const std::string key(k.str());
-        if (!used_.count(key)) fail_at(file_, k.source(), qualified(key), "unknown key (check the spelling; see the file format documentation)");
+        if (!used_.count(key)) fail_at(file_, k.source(), qualified(key), "unknown key (allowed: " + allowed + ")");
     }
 }
 
