@@ -12,7 +12,7 @@ function(ihi_add_test_executable name label)
     IHI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     IHI_CLI_PATH="$<TARGET_FILE:ihi_cli>")
   ihi_enable_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 ihi_add_test_executable(ihi_unit_tests unit
@@ -34,5 +34,9 @@ ihi_add_test_executable(ihi_integration_tests integration
   convergence_test.cpp
   manoeuvre_runs_test.cpp
   cli_test.cpp
+  faults_test.cpp
 )
 add_dependencies(ihi_integration_tests ihi_cli)
+
+# Long runs, not in the default `ctest -L 'unit|integration'`.
+ihi_add_test_executable(ihi_soak_tests soak soak_test.cpp)

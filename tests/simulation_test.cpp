@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -193,4 +194,24 @@ TEST(Simulation, SweepOnTwoThreadsEqualsSerialRuns) {
         EXPECT_EQ(par[i].total.N.mean, ser.total.N.mean) << i;
         EXPECT_EQ(par[i].total.N.p95, ser.total.N.p95) << i;
     }
+}
+
+TEST(Simulation, OutputsAreByteIdenticalAcrossThreadCounts) {
+    // Two scenarios written serially, then the same two written concurrently from two threads.
+    std::vector<scenario> runs{test::straight_scenario(0.3, 15.0, 8.0), test::straight_scenario(0.3, 15.0, 8.0)};
+    runs[1].manoeuvre = make_constant_radius(0.3, 10.0, 0.1, turn_direction::port);
+    const fs::path base = fs::temp_directory_path() / "ihi_threads";
+    fs::remove_all(base);
+    for (std::size_t i = 0; i < runs.size(); ++i) run_scenario_to_directory(runs[i], (base / ("serial" + std::to_string(i))).string());
+    std::vector<std::thread> pool;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+        pool.emplace_back([&, i] { run_scenario_to_directory(runs[i], (base / ("thread" + std::to_string(i))).string()); });
+    for (auto& t : pool) t.join();
+    for (std::size_t i = 0; i < runs.size(); ++i)
+        for (const char* f : {"timeseries.csv", "waterline_loads.csv", "channel.json", "channel_width.csv"}) {
+            const std::string a = slurp(base / ("serial" + std::to_string(i)) / f), b = slurp(base / ("thread" + std::to_string(i)) / f);
+            EXPECT_FALSE(a.empty()) << f;
+            EXPECT_TRUE(a == b) << i << " " << f;
+        }
+    fs::remove_all(base);
 }

@@ -12,11 +12,13 @@ namespace ihi::geometry {
 
 /// Key of a square tile (i, j) of side `tile_size`: cell [i h, (i+1) h) x [j h, (j+1) h).
 using tile_key = std::int64_t;
+// Packed in unsigned arithmetic (shifting negative values is undefined before C++20).
 inline tile_key make_tile_key(int i, int j) {
-    return (static_cast<std::int64_t>(i) << 32) | static_cast<std::uint32_t>(j);
+    const std::uint64_t u = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) | static_cast<std::uint32_t>(j);
+    return static_cast<tile_key>(u);
 }
-inline int tile_i(tile_key k) { return static_cast<int>(k >> 32); }
-inline int tile_j(tile_key k) { return static_cast<int>(static_cast<std::uint32_t>(k & 0xffffffff)); }
+inline int tile_i(tile_key k) { return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(k) >> 32)); }
+inline int tile_j(tile_key k) { return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(k) & 0xffffffffu)); }
 
 /// The channel is stored as the channel's intersections with square tiles, so that an update
 /// touches only the few tiles under the waterline and its cost does not grow with the distance

@@ -1,5 +1,7 @@
 #include "geometry/contact.hpp"
 
+#include "geometry/channel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -192,7 +194,7 @@ std::vector<const channel_edges*> channel_index::tiles_over(double xmin, double 
     const int j0 = static_cast<int>(std::floor((ymin - origin_.y) / tile_)), j1 = static_cast<int>(std::floor((ymax - origin_.y) / tile_));
     for (int i = i0; i <= i1; ++i)
         for (int j = j0; j <= j1; ++j) {
-            auto it = tiles_.find((static_cast<std::int64_t>(i) << 32) | static_cast<std::uint32_t>(j));
+            auto it = tiles_.find(make_tile_key(i, j));
             if (it != tiles_.end()) out.push_back(&it->second);
         }
     return out;

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer (CMake preset
+# `asan-ubsan`, build dir build-asan) and runs the unit and integration tests under them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup-deps.sh
+cmake --preset asan-ubsan >/dev/null
+cmake --build build-asan -j "$(nproc)" --target ihi_unit_tests ihi_integration_tests ihi_cli
+cd build-asan
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ctest --output-on-failure -j "$(nproc)" -L 'unit|integration'
