@@ -192,6 +192,10 @@ TEST(Manoeuvres, TableFileErrorsNameTheLine) {
     expect_error("t_s,u_mps,v_mps,r_radps\n0,0.3,0\n", ":2: 3 columns (allowed: 4)");
     expect_error("t_s,u_mps,v_mps,r_radps\n0,0.3,0,abc\n", ":2: column 4: 'abc' is not a number");
     expect_error("t_s,u_mps,v_mps,r_radps\n0,0.3,0,0\n", "fewer than 2 data rows");
+    // Regression (libFuzzer, fuzz_table timeout): a heading of 3e40 rad made the unwrapping loop endless.
+    expect_error("t_s,x_m,y_m,psi_rad\n0,0,0,0\n1,0.,0,3010222222222222222222222222222222222222.\n2,0.6,0.010,4.2\n",
+                 ":3: heading 3.01022e+39 rad out of range (allowed: |psi| <= 1e4 rad)");
+    expect_error("t_s,u_mps,v_mps,r_radps\n0,0.3,0,0\n1,1e5,0,0\n", ":3: velocity out of range");
     std::ofstream(p) << "t_s,u_mps,v_mps,r_degps\n0,0.3,0,1.0\n10,0.3,0,1.0\n";
     EXPECT_NEAR(load_motion_table(p)->sample(5.0).velocity.r, units::deg_to_rad(1.0), 1e-15);
 }

@@ -316,6 +316,7 @@ void check_times(const std::vector<double>& t, std::size_t n, const char* what) 
     if (t.size() != n) bad(what, "times and values differ in length");
     for (std::size_t i = 0; i < t.size(); ++i) {
         if (!std::isfinite(t[i])) bad(what, fmt::format("row {}: time is not finite", i + 1));
+        if (std::abs(t[i]) > 1e9) bad(what, fmt::format("row {}: time out of range (allowed: |t| <= 1e9 s)", i + 1));
         if (i > 0 && !(t[i] > t[i - 1])) bad(what, fmt::format("row {}: time {:g} s is not after the previous row's {:g} s (allowed: strictly increasing)", i + 1, t[i], t[i - 1]));
     }
 }
@@ -326,9 +327,9 @@ public:
         std::vector<double> x, y, p;
         double prev = q.front().psi, unwrap = 0.0;
         for (const auto& v : q) {
-            double d = v.psi - prev;
-            while (d > units::pi) { d -= two_pi; unwrap -= two_pi; }
-            while (d < -units::pi) { d += two_pi; unwrap += two_pi; }
+            // Shortest turn between rows: the unwrapped heading never jumps by more than pi.
+            const double raw = v.psi - prev;
+            unwrap += std::remainder(raw, two_pi) - raw;
             prev = v.psi;
             x.push_back(v.x);
             y.push_back(v.y);
@@ -457,17 +458,27 @@ std::shared_ptr<const motion> make_star(const star_def& d, pose start) {
 
 std::shared_ptr<const motion> make_pose_table(std::vector<double> t, std::vector<pose> poses) {
     check_times(t, poses.size(), "table");
-    for (std::size_t i = 0; i < poses.size(); ++i)
+    for (std::size_t i = 0; i < poses.size(); ++i) {
         if (!std::isfinite(poses[i].x) || !std::isfinite(poses[i].y) || !std::isfinite(poses[i].psi))
             bad("table", fmt::format("row {}: pose is not finite", i + 1));
+        // Bounds keep the heading unwrapping and the spline well conditioned (fuzzing found a
+        // heading of 3e40 rad that made the unwrapping loop endless).
+        if (std::abs(poses[i].x) > 1e8 || std::abs(poses[i].y) > 1e8)
+            bad("table", fmt::format("row {}: position out of range (allowed: |x|, |y| <= 1e8 m)", i + 1));
+        if (std::abs(poses[i].psi) > 1e4)
+            bad("table", fmt::format("row {}: heading {:g} rad out of range (allowed: |psi| <= 1e4 rad)", i + 1, poses[i].psi));
+    }
     return std::make_shared<pose_table>(std::move(t), std::move(poses));
 }
 
 std::shared_ptr<const motion> make_velocity_table(std::vector<double> t, std::vector<twist> nu, pose start) {
     check_times(t, nu.size(), "table");
-    for (std::size_t i = 0; i < nu.size(); ++i)
+    for (std::size_t i = 0; i < nu.size(); ++i) {
         if (!std::isfinite(nu[i].u) || !std::isfinite(nu[i].v) || !std::isfinite(nu[i].r))
             bad("table", fmt::format("row {}: velocity is not finite", i + 1));
+        if (std::abs(nu[i].u) > 100.0 || std::abs(nu[i].v) > 100.0 || std::abs(nu[i].r) > 100.0)
+            bad("table", fmt::format("row {}: velocity out of range (allowed: |u|, |v| <= 100 m/s, |r| <= 100 rad/s)", i + 1));
+    }
     return std::make_shared<velocity_table>(std::move(t), std::move(nu), start);
 }
 
@@ -516,12 +527,24 @@ std::shared_ptr<const motion> load_motion_table(const std::string& path, pose st
         else nu.push_back({v[1], v[2], v[3] * ang});
     }
     if (t.size() < 2) fail(ln, "fewer than 2 data rows");
-    if (poses) {
-        std::vector<pose> moved;
-        for (const auto& p : q) moved.push_back(compose(start, p));
-        return make_pose_table(std::move(t), std::move(moved));
+    try {
+        if (poses) {
+            std::vector<pose> moved;
+            for (const auto& p : q) moved.push_back(compose(start, p));
+            return make_pose_table(std::move(t), std::move(moved));
+        }
+        return make_velocity_table(std::move(t), std::move(nu), start);
+    } catch (const error& e) {
+        // "manoeuvre.table: row N: ..." -> "FILE:LINE: ..." (the header is line 1).
+        std::string msg = e.what();
+        const auto row = msg.find("row ");
+        if (row != std::string::npos) {
+            const int n = std::atoi(msg.c_str() + row + 4);
+            const auto colon = msg.find(": ", row);
+            fail(n + 1, colon != std::string::npos ? msg.substr(colon + 2) : msg);
+        }
+        throw;
     }
-    return make_velocity_table(std::move(t), std::move(nu), start);
 }
 
 }  // namespace ihi
