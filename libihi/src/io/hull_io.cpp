@@ -24,7 +24,6 @@ std::vector<hull_node> read_side(io::table_reader& wl, const std::string& key, a
     const toml::array* arr = wl.optional_array(key);
     if (!arr) return {};
     std::vector<hull_node> nodes;
-    std::vector<const toml::node*> where;
     for (const toml::node& n : *arr) {
         const toml::array* row = n.as_array();
         if (!row || row->size() != 3)
@@ -42,7 +41,6 @@ std::vector<hull_node> read_side(io::table_reader& wl, const std::string& key, a
         if (!nodes.empty() && std::hypot(h.x - nodes.back().x, h.y - nodes.back().y) <= 1e-9)
             wl.fail_node(n, k, "coincides with the previous node (zero-length segment)");
         nodes.push_back(h);
-        where.push_back(&n);
     }
     // Convert stem (phi) or frame (beta) angles to the normal frame angle psi using the local
     // waterline angle alpha (physics.md §1.4): tan psi = tan phi / sin alpha,

@@ -74,7 +74,7 @@ void read_ice(io::table_reader& t, ice_def& ice) {
 const std::vector<std::string> motion_types{"straight", "backing", "constant_radius", "pure_sway", "pure_yaw", "star", "table", "sequence"};
 
 // One manoeuvre (or one leg of a sequence) from its table. Checks every key.
-std::shared_ptr<const motion> read_motion(io::table_reader& t, const fs::path& base, pose start, bool top) {
+std::shared_ptr<const motion> read_motion(io::table_reader& t, const fs::path& base, pose start) {
     const auto type_opt = t.optional_choice("type", motion_types);
     if (!type_opt) t.fail("type", "missing required key (allowed: straight, backing, constant_radius, pure_sway, pure_yaw, star, table, sequence)");
     const std::string type = *type_opt;
@@ -143,12 +143,11 @@ std::shared_ptr<const motion> read_motion(io::table_reader& t, const fs::path& b
             motion_leg l;
             l.duration = leg.number("duration", {0.0, 1e7, true});
             l.transition = leg.number_or("transition", {0.0, 1e6}, 0.0);
-            l.leg = read_motion(leg, base, pose{}, false);
+            l.leg = read_motion(leg, base, pose{});
             out.push_back(l);
         }
         m = guarded("leg", [&] { return make_sequence(std::move(out), start); });
     }
-    (void)top;
     t.finish();
     return m;
 }
@@ -195,7 +194,7 @@ scenario load_scenario(const std::string& path) {
     s.duration = mn.number("duration", {0.0, 1e7, true});
     pose start;
     start.psi = mn.optional_angle("heading", {-360.0, 360.0}).value_or(0.0);
-    s.manoeuvre = read_motion(mn, base, start, true);
+    s.manoeuvre = read_motion(mn, base, start);
     const double V = s.manoeuvre->nominal_speed();
     // [output]
     const double L = s.model.hull.length;
