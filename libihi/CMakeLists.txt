@@ -44,3 +44,13 @@ target_link_libraries(ihi PRIVATE CGAL::CGAL tomlplusplus::tomlplusplus nlohmann
                               fmt::fmt Threads::Threads)
 target_compile_features(ihi PUBLIC cxx_std_17)
 ihi_enable_warnings(ihi)
+
+# The C ABI for simulators: a shared library exporting only the ihi_* functions.
+add_library(ihi_c SHARED src/c_api.cpp)
+add_library(ihi::ihi_c ALIAS ihi_c)
+target_include_directories(ihi_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(ihi_c PRIVATE ihi)
+set_target_properties(ihi_c PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_options(ihi_c PRIVATE -Wl,--exclude-libs,ALL)
+ihi_enable_warnings(ihi_c)

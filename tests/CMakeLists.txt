@@ -40,3 +40,11 @@ add_dependencies(ihi_integration_tests ihi_cli)
 
 # Long runs, not in the default `ctest -L 'unit|integration'`.
 ihi_add_test_executable(ihi_soak_tests soak soak_test.cpp)
+
+# The C ABI, tested from C against the shared library.
+add_executable(ihi_c_api_test c_api_test.c)
+target_link_libraries(ihi_c_api_test PRIVATE ihi::ihi_c m)
+target_compile_definitions(ihi_c_api_test PRIVATE IHI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(ihi_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+add_test(NAME c_api COMMAND ihi_c_api_test)
+set_tests_properties(c_api PROPERTIES LABELS "integration;c_api")

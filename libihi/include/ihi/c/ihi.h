@@ -1,0 +1,91 @@
+/* ihi C ABI (C99; includes only <stddef.h> and <stdint.h>).
+ *
+ * Opaque handles; every call returns an ihi_status; on failure ihi_last_error_message() gives a
+ * one-line message (thread-local, valid until the next ihi call on the same thread). No C++
+ * exception crosses this boundary. Units SI (m, s, kg, N, N m, rad); frames as in CONVENTIONS.md.
+ * Structs must be initialised with their ihi_default_*() function (a hidden cookie is checked).
+ */
+#ifndef IHI_C_IHI_H
+#define IHI_C_IHI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#define IHI_C_API __declspec(dllexport)
+#else
+#define IHI_C_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define IHI_C_API_VERSION 1
+
+typedef enum ihi_status {
+    IHI_OK = 0,
+    IHI_ERR_INVALID_INPUT = 1,    /* bad file, field or argument */
+    IHI_ERR_GEOMETRY = 2,         /* degenerate geometry, failed Boolean operation */
+    IHI_ERR_SIMULATION = 3,       /* non-finite state or loads; the simulation refuses further steps */
+    IHI_ERR_IO = 4,               /* a file could not be read or written */
+    IHI_ERR_ILLEGAL_STATE = 5,    /* wrong call order, poisoned simulation */
+    IHI_ERR_INTERRUPTED = 6,
+    IHI_ERR_INVALID_ARGUMENT = 7, /* null pointer, uninitialised struct */
+    IHI_ERR_INTERNAL = 99
+} ihi_status;
+
+typedef struct ihi_model ihi_model; /* validated, immutable; may be shared by simulations */
+typedef struct ihi_sim ihi_sim;     /* one run; not thread-safe itself */
+
+/* Pose of the centre of mass (earth frame) and body velocities. */
+typedef struct ihi_ship_state {
+    double x, y, psi;  /* [m], [m], heading [rad], bow to starboard positive */
+    double u, v, r;    /* surge [m/s], sway [m/s] (starboard), yaw rate [rad/s] */
+    uint32_t cookie_;  /* set by ihi_default_ship_state(); do not touch */
+} ihi_ship_state;
+
+/* Ice loads on the hull, body axes about the centre of mass. */
+typedef struct ihi_loads {
+    double X_breaking, Y_breaking, N_breaking;
+    double X_clearing, Y_clearing, N_clearing;
+    double X_buoyancy, Y_buoyancy, N_buoyancy;
+    double X, Y, N;           /* totals [N], [N], [N m] */
+    double contact_length;    /* [m] */
+    int32_t n_contact;        /* segments in contact */
+    uint32_t cookie_;
+} ihi_loads;
+
+IHI_C_API ihi_ship_state ihi_default_ship_state(void);
+IHI_C_API ihi_loads ihi_default_loads(void);
+
+/* Library version, e.g. "0.1.0", and the C API version (IHI_C_API_VERSION of the library). */
+IHI_C_API const char* ihi_version(void);
+IHI_C_API int ihi_c_api_version(void);
+
+/* The message of the last failed call on this thread ("" if none). */
+IHI_C_API const char* ihi_last_error_message(void);
+
+/* A model from a scenario file (its hull, ice, options and dt; the manoeuvre is kept for
+ * ihi_sim_create_prescribed). */
+IHI_C_API ihi_status ihi_model_create_from_scenario(const char* path, ihi_model** out);
+IHI_C_API ihi_status ihi_model_destroy(ihi_model* model);
+IHI_C_API ihi_status ihi_model_dt(const ihi_model* model, double* dt);
+
+/* Mode 1: ihi moves the ship along the scenario's prescribed manoeuvre. */
+IHI_C_API ihi_status ihi_sim_create_prescribed(const ihi_model* model, ihi_sim** out);
+/* Mode 2: the host sets pose and velocities before each step (ihi_sim_set_ship_state). */
+IHI_C_API ihi_status ihi_sim_create_host_driven(const ihi_model* model, const ihi_ship_state* initial, ihi_sim** out);
+IHI_C_API ihi_status ihi_sim_destroy(ihi_sim* sim);
+
+/* Advances n_steps model steps (mode 2: each step uses the last state set). */
+IHI_C_API ihi_status ihi_sim_step(ihi_sim* sim, int64_t n_steps);
+IHI_C_API ihi_status ihi_sim_set_ship_state(ihi_sim* sim, const ihi_ship_state* state);
+IHI_C_API ihi_status ihi_sim_get_ship_state(const ihi_sim* sim, ihi_ship_state* state);
+IHI_C_API ihi_status ihi_sim_get_loads(const ihi_sim* sim, ihi_loads* loads);
+IHI_C_API ihi_status ihi_sim_time(const ihi_sim* sim, double* t);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* IHI_C_IHI_H */

@@ -1,0 +1,231 @@
+// The C ABI (include/ihi/c/ihi.h): handles, status codes, thread-local last error. Every entry
+// point does all its work inside try { } catch (...) { }, the null/cookie checks included.
+#include "ihi/c/ihi.h"
+
+#include <memory>
+#include <new>
+#include <string>
+
+#include "ihi/ihi.hpp"
+
+struct ihi_model {
+    std::shared_ptr<const ihi::model> model;
+    std::shared_ptr<const ihi::motion> manoeuvre;
+};
+
+struct ihi_sim {
+    std::unique_ptr<ihi::simulation> sim;
+};
+
+namespace {
+
+constexpr std::uint32_t cookie = 0x1b1c0de5u;
+thread_local std::string last_error;
+
+ihi_status fail(ihi_status s, std::string msg) {
+    last_error = std::move(msg);
+    return s;
+}
+
+ihi_status handle_exception() {
+    try {
+        throw;
+    } catch (const ihi::error& e) {
+        switch (e.code()) {
+            case ihi::errc::invalid_input: return fail(IHI_ERR_INVALID_INPUT, e.what());
+            case ihi::errc::geometry_error: return fail(IHI_ERR_GEOMETRY, e.what());
+            case ihi::errc::simulation_error: return fail(IHI_ERR_SIMULATION, e.what());
+            case ihi::errc::io_error: return fail(IHI_ERR_IO, e.what());
+            case ihi::errc::illegal_state: return fail(IHI_ERR_ILLEGAL_STATE, e.what());
+            case ihi::errc::interrupted: return fail(IHI_ERR_INTERRUPTED, e.what());
+        }
+        return fail(IHI_ERR_INTERNAL, e.what());
+    } catch (const std::bad_alloc&) {
+        return fail(IHI_ERR_INTERNAL, "out of memory");
+    } catch (const std::exception& e) {
+        return fail(IHI_ERR_INTERNAL, std::string("internal error: ") + e.what());
+    } catch (...) {
+        return fail(IHI_ERR_INTERNAL, "internal error: unknown exception");
+    }
+}
+
+ihi_status ok() {
+    last_error.clear();
+    return IHI_OK;
+}
+
+#define IHI_CHECK_ARG(cond, what) \
+    if (!(cond)) return fail(IHI_ERR_INVALID_ARGUMENT, std::string(__func__) + ": " + (what))
+
+ihi::motion_sample to_cpp(const ihi_ship_state& s) {
+    ihi::motion_sample m;
+    m.pose = {s.x, s.y, s.psi};
+    m.velocity = {s.u, s.v, s.r};
+    return m;
+}
+
+}  // namespace
+
+extern "C" {
+
+ihi_ship_state ihi_default_ship_state(void) {
+    ihi_ship_state s{};
+    s.cookie_ = cookie;
+    return s;
+}
+
+ihi_loads ihi_default_loads(void) {
+    ihi_loads l{};
+    l.cookie_ = cookie;
+    return l;
+}
+
+const char* ihi_version(void) { return ihi::library_version(); }
+int ihi_c_api_version(void) { return IHI_C_API_VERSION; }
+const char* ihi_last_error_message(void) { return last_error.c_str(); }
+
+ihi_status ihi_model_create_from_scenario(const char* path, ihi_model** out) {
+    try {
+        IHI_CHECK_ARG(path && out, "null argument");
+        *out = nullptr;
+        const ihi::scenario s = ihi::load_scenario(path);
+        auto m = std::make_unique<ihi_model>();
+        m->model = ihi::make_model(s.model);
+        m->manoeuvre = s.manoeuvre;
+        *out = m.release();
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_model_destroy(ihi_model* model) {
+    try {
+        delete model;
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_model_dt(const ihi_model* model, double* dt) {
+    try {
+        IHI_CHECK_ARG(model && dt, "null argument");
+        *dt = model->model->dt();
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_create_prescribed(const ihi_model* model, ihi_sim** out) {
+    try {
+        IHI_CHECK_ARG(model && out, "null argument");
+        *out = nullptr;
+        auto s = std::make_unique<ihi_sim>();
+        s->sim = std::make_unique<ihi::simulation>(model->model, model->manoeuvre);
+        *out = s.release();
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_create_host_driven(const ihi_model* model, const ihi_ship_state* initial, ihi_sim** out) {
+    try {
+        IHI_CHECK_ARG(model && initial && out, "null argument");
+        IHI_CHECK_ARG(initial->cookie_ == cookie, "ship state not initialised with ihi_default_ship_state()");
+        *out = nullptr;
+        auto s = std::make_unique<ihi_sim>();
+        s->sim = std::make_unique<ihi::simulation>(model->model, to_cpp(*initial));
+        *out = s.release();
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_destroy(ihi_sim* sim) {
+    try {
+        delete sim;
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_step(ihi_sim* sim, int64_t n_steps) {
+    try {
+        IHI_CHECK_ARG(sim, "null simulation");
+        IHI_CHECK_ARG(n_steps >= 0, "n_steps must be >= 0");
+        for (int64_t k = 0; k < n_steps; ++k) sim->sim->step();
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_set_ship_state(ihi_sim* sim, const ihi_ship_state* state) {
+    try {
+        IHI_CHECK_ARG(sim && state, "null argument");
+        IHI_CHECK_ARG(state->cookie_ == cookie, "ship state not initialised with ihi_default_ship_state()");
+        sim->sim->set_ship_state(to_cpp(*state));
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_get_ship_state(const ihi_sim* sim, ihi_ship_state* state) {
+    try {
+        IHI_CHECK_ARG(sim && state, "null argument");
+        const auto& s = sim->sim->state();
+        *state = ihi_default_ship_state();
+        state->x = s.pose.x;
+        state->y = s.pose.y;
+        state->psi = s.pose.psi;
+        state->u = s.velocity.u;
+        state->v = s.velocity.v;
+        state->r = s.velocity.r;
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_get_loads(const ihi_sim* sim, ihi_loads* loads) {
+    try {
+        IHI_CHECK_ARG(sim && loads, "null argument");
+        const auto& f = sim->sim->forces();
+        *loads = ihi_default_loads();
+        loads->X_breaking = f.breaking.X;
+        loads->Y_breaking = f.breaking.Y;
+        loads->N_breaking = f.breaking.N;
+        loads->X_clearing = f.clearing.X;
+        loads->Y_clearing = f.clearing.Y;
+        loads->N_clearing = f.clearing.N;
+        loads->X_buoyancy = f.buoyancy.X;
+        loads->Y_buoyancy = f.buoyancy.Y;
+        loads->N_buoyancy = f.buoyancy.N;
+        loads->X = f.total.X;
+        loads->Y = f.total.Y;
+        loads->N = f.total.N;
+        loads->contact_length = sim->sim->contact().contact_length;
+        loads->n_contact = sim->sim->contact().n_contact;
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+ihi_status ihi_sim_time(const ihi_sim* sim, double* t) {
+    try {
+        IHI_CHECK_ARG(sim && t, "null argument");
+        *t = sim->sim->time();
+        return ok();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
+}  // extern "C"
