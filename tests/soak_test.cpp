@@ -2,7 +2,9 @@
 // its own channel: no error, finite loads, bounded memory. IHI_SOAK_STEPS overrides the count.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -37,8 +39,19 @@ TEST(Soak, MillionStepsOfATurnThroughItsOwnChannel) {
     double rss_after_first_lap = 0.0;
     const long lap = static_cast<long>(2 * units::pi * 10.0 / 0.3 / 0.01);
     double max_abs_N = 0.0;
+    // Wall time per tenth of the run: shows whether the step cost stays flat over many laps.
+    auto t0 = std::chrono::steady_clock::now();
+    const long tenth = std::max(1L, steps / 10);
     for (long k = 1; k <= steps; ++k) {
         sim.step();
+        if (k % tenth == 0) {
+            const auto t1 = std::chrono::steady_clock::now();
+            std::printf("soak: steps %ld..%ld: %.1f us/step, %lld channel updates so far, RSS %.1f MB\n", k - tenth + 1, k,
+                        std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(tenth),
+                        static_cast<long long>(sim.channel_updates()), rss_mb());
+            std::fflush(stdout);
+            t0 = t1;
+        }
         const auto& f = sim.forces().total;
         ASSERT_TRUE(std::isfinite(f.X) && std::isfinite(f.Y) && std::isfinite(f.N)) << "step " << k;
         if (k > lap) max_abs_N = std::max(max_abs_N, std::abs(f.N));
