@@ -41,7 +41,7 @@ int main(void) {
     memset(&raw, 0, sizeof raw);
     ihi_sim* bad = NULL;
     CHECK(ihi_sim_create_host_driven(model, &raw, &bad) == IHI_ERR_INVALID_ARGUMENT);
-    CHECK(strstr(ihi_last_error_message(), "ihi_default_ship_state") != NULL);
+    CHECK(strstr(ihi_last_error_message(), "ihi_sim_create_host_driven: ship state not initialised with ihi_default_ship_state()") != NULL);
 
     /* mode 1: the scenario's straight run, 20 s */
     ihi_sim* a = NULL;

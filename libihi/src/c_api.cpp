@@ -54,8 +54,22 @@ ihi_status ok() {
     return IHI_OK;
 }
 
+// Runs an entry point's body and maps any exception to its status: everything, the argument
+// checks included, happens inside the try, so no exception crosses the C boundary.
+thread_local const char* current_function = "";
+
+template <class F>
+ihi_status guard(const char* function, F&& body) {
+    current_function = function;
+    try {
+        return body();
+    } catch (...) {
+        return handle_exception();
+    }
+}
+
 #define IHI_CHECK_ARG(cond, what) \
-    if (!(cond)) return fail(IHI_ERR_INVALID_ARGUMENT, std::string(__func__) + ": " + (what))
+    if (!(cond)) return fail(IHI_ERR_INVALID_ARGUMENT, std::string(current_function) + ": " + (what))
 
 ihi::motion_sample to_cpp(const ihi_ship_state& s) {
     ihi::motion_sample m;
@@ -85,7 +99,7 @@ int ihi_c_api_version(void) { return IHI_C_API_VERSION; }
 const char* ihi_last_error_message(void) { return last_error.c_str(); }
 
 ihi_status ihi_model_create_from_scenario(const char* path, ihi_model** out) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(path && out, "null argument");
         *out = nullptr;
         const ihi::scenario s = ihi::load_scenario(path);
@@ -94,45 +108,37 @@ ihi_status ihi_model_create_from_scenario(const char* path, ihi_model** out) {
         m->manoeuvre = s.manoeuvre;
         *out = m.release();
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_model_destroy(ihi_model* model) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         delete model;
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_model_dt(const ihi_model* model, double* dt) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(model && dt, "null argument");
         *dt = model->model->dt();
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_create_prescribed(const ihi_model* model, ihi_sim** out) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(model && out, "null argument");
         *out = nullptr;
         auto s = std::make_unique<ihi_sim>();
         s->sim = std::make_unique<ihi::simulation>(model->model, model->manoeuvre);
         *out = s.release();
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_create_host_driven(const ihi_model* model, const ihi_ship_state* initial, ihi_sim** out) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(model && initial && out, "null argument");
         IHI_CHECK_ARG(initial->cookie_ == cookie, "ship state not initialised with ihi_default_ship_state()");
         *out = nullptr;
@@ -140,44 +146,36 @@ ihi_status ihi_sim_create_host_driven(const ihi_model* model, const ihi_ship_sta
         s->sim = std::make_unique<ihi::simulation>(model->model, to_cpp(*initial));
         *out = s.release();
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_destroy(ihi_sim* sim) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         delete sim;
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_step(ihi_sim* sim, int64_t n_steps) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(sim, "null simulation");
         IHI_CHECK_ARG(n_steps >= 0, "n_steps must be >= 0");
         for (int64_t k = 0; k < n_steps; ++k) sim->sim->step();
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_set_ship_state(ihi_sim* sim, const ihi_ship_state* state) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(sim && state, "null argument");
         IHI_CHECK_ARG(state->cookie_ == cookie, "ship state not initialised with ihi_default_ship_state()");
         sim->sim->set_ship_state(to_cpp(*state));
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_get_ship_state(const ihi_sim* sim, ihi_ship_state* state) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(sim && state, "null argument");
         const auto& s = sim->sim->state();
         *state = ihi_default_ship_state();
@@ -188,13 +186,11 @@ ihi_status ihi_sim_get_ship_state(const ihi_sim* sim, ihi_ship_state* state) {
         state->v = s.velocity.v;
         state->r = s.velocity.r;
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_get_loads(const ihi_sim* sim, ihi_loads* loads) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(sim && loads, "null argument");
         const auto& f = sim->sim->forces();
         *loads = ihi_default_loads();
@@ -213,19 +209,15 @@ ihi_status ihi_sim_get_loads(const ihi_sim* sim, ihi_loads* loads) {
         loads->contact_length = sim->sim->contact().contact_length;
         loads->n_contact = sim->sim->contact().n_contact;
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 ihi_status ihi_sim_time(const ihi_sim* sim, double* t) {
-    try {
+    return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(sim && t, "null argument");
         *t = sim->sim->time();
         return ok();
-    } catch (...) {
-        return handle_exception();
-    }
+    });
 }
 
 }  // extern "C"
