@@ -179,8 +179,9 @@ struct simulation::impl {
             const hull_segment& sg = segs[i];
             segment_load& out = loads[i];
             out = {};
-            const double vn1 = (point_velocity(nu, sg.p1).x * sg.normal.x + point_velocity(nu, sg.p1).y * sg.normal.y);
-            const double vn2 = (point_velocity(nu, sg.p2).x * sg.normal.x + point_velocity(nu, sg.p2).y * sg.normal.y);
+            const vec2 v1 = point_velocity(nu, sg.p1), v2 = point_velocity(nu, sg.p2);
+            const double vn1 = v1.x * sg.normal.x + v1.y * sg.normal.y;
+            const double vn2 = v2.x * sg.normal.x + v2.y * sg.normal.y;
             if (vn1 <= 0.0 && vn2 <= 0.0) continue;  // moving away from (or along) the ice
             pieces.clear();
             const std::size_t j = (i + 1) % segs.size();
