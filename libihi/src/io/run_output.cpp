@@ -63,7 +63,7 @@ struct width_sample {
 };
 
 struct run_state {
-    std::shared_ptr<const model> model;  // the model the run used (for the output writers)
+    std::shared_ptr<const ihi::model> run_model;  // the model the run used (for the output writers)
     recorder rec;
     run_result result;
     std::vector<polygon_with_holes> channel;
@@ -75,7 +75,7 @@ run_state execute(const scenario& s, const progress_fn& progress, const std::ato
     auto m = make_model(s.model);
     simulation sim(m, s.manoeuvre);
     run_state out;
-    out.model = m;
+    out.run_model = m;
     recorder& rec = out.rec;
     rec.segs.resize(m->segments().size());
     const double dt = m->dt();
@@ -497,7 +497,7 @@ run_result run_scenario_to_directory(const scenario& s, const std::string& out_d
     // Run first (bad input fails before anything is written), then write into a temporary
     // sibling and rename it into place when complete.
     const run_state st = execute(s, progress, cancel);
-    const auto& m = st.model;
+    const auto& m = st.run_model;
     const fs::path tmp = parent / fmt::format(".{}.incomplete-{}", target.filename().string(), ::getpid());
     fs::remove_all(tmp, ec);
     if (!fs::create_directory(tmp, ec) || ec)
