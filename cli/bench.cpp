@@ -41,6 +41,8 @@ struct path_result {
     double median_us = 0, p99_us = 0, mean_us = 0, first_median_us = 0, last_median_us = 0;
     double rtf = 0, rss_start_mb = 0, rss_end_mb = 0;
     double X = 0, Y = 0, N = 0;
+    double update_median_us = 0, other_median_us = 0, update_fraction = 0;
+    std::size_t vertices = 0;
 };
 
 path_result bench_path(const std::string& name, const ihi::model_def& def, std::shared_ptr<const ihi::motion> m, long steps) {
@@ -51,13 +53,19 @@ path_result bench_path(const std::string& name, const ihi::model_def& def, std::
     r.rss_start_mb = rss_mb();
     ihi::simulation sim(model, std::move(m));
     std::vector<double> us(static_cast<std::size_t>(steps));
+    std::vector<double> upd, other;  // steps with and without a channel update
     double sx = 0, sy = 0, sn = 0;
+    std::int64_t last_updates = sim.channel_updates();
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < steps; ++k) {
         const auto a = std::chrono::steady_clock::now();
         sim.step();
         const auto b = std::chrono::steady_clock::now();
-        us[static_cast<std::size_t>(k)] = std::chrono::duration<double, std::micro>(b - a).count();
+        const double dt_us = std::chrono::duration<double, std::micro>(b - a).count();
+        us[static_cast<std::size_t>(k)] = dt_us;
+        const std::int64_t n_upd = sim.channel_updates();
+        (n_upd != last_updates ? upd : other).push_back(dt_us);
+        last_updates = n_upd;
         sx += sim.forces().total.X;
         sy += sim.forces().total.Y;
         sn += sim.forces().total.N;
@@ -72,6 +80,10 @@ path_result bench_path(const std::string& name, const ihi::model_def& def, std::
     const auto tenth = static_cast<std::ptrdiff_t>(steps / 10);
     r.first_median_us = percentile(std::vector<double>(us.begin(), us.begin() + tenth), 0.5);
     r.last_median_us = percentile(std::vector<double>(us.end() - tenth, us.end()), 0.5);
+    r.update_median_us = percentile(upd, 0.5);
+    r.other_median_us = percentile(other, 0.5);
+    r.update_fraction = static_cast<double>(upd.size()) / static_cast<double>(steps);
+    r.vertices = sim.channel_vertex_count();
     r.rtf = static_cast<double>(steps) * def.dt / wall;
     r.X = sx / static_cast<double>(steps);
     r.Y = sy / static_cast<double>(steps);
@@ -96,15 +108,21 @@ int run_bench(const std::string& hull_path, bool quick, const std::string& json_
     for (const auto& r : results)
         fmt::print("{:<34} {:>10.1f} {:>10.1f} {:>10.1f} {:>16.3f} {:>8.0f} {:>5.1f}->{:<5.1f}\n", r.name, r.median_us, r.p99_us, r.mean_us,
                    r.last_median_us / r.first_median_us, r.rtf, r.rss_start_mb, r.rss_end_mb);
+    fmt::print("where the time goes:\n{:<34} {:>16} {:>20} {:>20} {:>16}\n", "path", "update steps", "median update us", "median other us",
+               "channel vertices");
+    for (const auto& r : results)
+        fmt::print("{:<34} {:>15.1f}% {:>20.1f} {:>20.1f} {:>16}\n", r.name, 100.0 * r.update_fraction, r.update_median_us, r.other_median_us,
+                   r.vertices);
     std::string j = "{\n  \"hull\": \"" + hull_path + "\",\n  \"steps_per_path\": " + std::to_string(steps) + ",\n  \"dt_s\": 0.01,\n  \"paths\": [\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
         const auto& r = results[i];
         j += fmt::format(
             "    {{\"name\": \"{}\", \"median_us\": {:.3f}, \"p99_us\": {:.3f}, \"mean_us\": {:.3f}, \"first10_median_us\": {:.3f}, "
             "\"last10_median_us\": {:.3f}, \"real_time_factor\": {:.2f}, \"rss_start_MB\": {:.2f}, \"rss_end_MB\": {:.2f}, "
-            "\"mean_X_N\": {:.6g}, \"mean_Y_N\": {:.6g}, \"mean_N_Nm\": {:.6g}}}{}\n",
+            "\"mean_X_N\": {:.6g}, \"mean_Y_N\": {:.6g}, \"mean_N_Nm\": {:.6g}, \"update_step_fraction\": {:.4f}, "
+            "\"update_median_us\": {:.3f}, \"other_median_us\": {:.3f}, \"channel_vertices\": {}}}{}\n",
             r.name, r.median_us, r.p99_us, r.mean_us, r.first_median_us, r.last_median_us, r.rtf, r.rss_start_mb, r.rss_end_mb, r.X, r.Y,
-            r.N, i + 1 < results.size() ? "," : "");
+            r.N, r.update_fraction, r.update_median_us, r.other_median_us, r.vertices, i + 1 < results.size() ? "," : "");
     }
     j += "  ]\n}\n";
     if (!json_path.empty()) {

@@ -55,6 +55,7 @@ TEST(Convergence, TurnAgreesWithTheStraightforwardExactReference) {
     scenario ref = a;
     ref.model.options.channel_update_distance = 0.0;
     ref.model.options.channel_tile = 0.0;
+    ref.model.options.channel_absorb = absorb_region::whole_waterline;
     const run_result ra = run_scenario(a), rr = run_scenario(ref);
     EXPECT_LT(rel(ra.total.X.mean, rr.total.X.mean), 0.01) << ra.total.X.mean << " vs " << rr.total.X.mean;
     EXPECT_LT(rel(ra.total.Y.mean, rr.total.Y.mean), 0.01) << ra.total.Y.mean << " vs " << rr.total.Y.mean;
@@ -72,5 +73,26 @@ TEST(Convergence, TurnWithHalvedDtAndDoubledSegments) {
         EXPECT_LT(rel(r->total.X.mean, ra.total.X.mean), 0.02) << r->total.X.mean << " vs " << ra.total.X.mean;
         EXPECT_LT(rel(r->total.Y.mean, ra.total.Y.mean), 0.02) << r->total.Y.mean << " vs " << ra.total.Y.mean;
         EXPECT_LT(rel(r->total.N.mean, ra.total.N.mean), 0.02) << r->total.N.mean << " vs " << ra.total.N.mean;
+    }
+}
+
+TEST(Convergence, AbsorbingOnlyTheOutsideTilesIsExact) {
+    // channel U waterline == channel U (waterline restricted to the tiles holding its parts
+    // outside the channel): the two absorb rules must give the same loads to rounding, on a
+    // straight run, a turn and pure sway (the sides sweep sideways).
+    std::vector<scenario> cases;
+    cases.push_back(test::straight_scenario(0.3, 20.0, 10.0));
+    cases.push_back(test::straight_scenario(0.6, 16.0, 8.0));
+    cases.back().manoeuvre = make_constant_radius(0.6, 10.0, units::deg_to_rad(10.0), turn_direction::port);
+    cases.push_back(test::straight_scenario(0.6, 30.0, 10.0));
+    cases.back().manoeuvre = make_pure_sway(0.6, 0.5, 20.0);
+    for (const scenario& a : cases) {
+        scenario b = a;
+        b.model.options.channel_absorb = absorb_region::whole_waterline;
+        const run_result ra = run_scenario(a), rb = run_scenario(b);
+        EXPECT_NEAR(ra.total.X.mean, rb.total.X.mean, 1e-6 * std::abs(rb.total.X.mean) + 1e-9);
+        EXPECT_NEAR(ra.total.Y.mean, rb.total.Y.mean, 1e-6 * std::abs(rb.total.X.mean) + 1e-9);
+        EXPECT_NEAR(ra.total.N.mean, rb.total.N.mean, 1e-6 * std::abs(rb.total.X.mean) + 1e-9);
+        EXPECT_NEAR(ra.channel_width_mean, rb.channel_width_mean, 1e-9);
     }
 }

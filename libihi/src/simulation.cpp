@@ -67,6 +67,8 @@ struct simulation::impl {
     motion_sample pending;
     std::int64_t k = 0;
     std::int64_t updates = 0;
+    std::int64_t skipped_updates = 0;
+    std::vector<geometry::tile_key> tiles_scratch;  // updates with the waterline inside the channel
     bool poisoned = false;
     force_breakdown f;
     std::vector<segment_load> loads;
@@ -307,10 +309,48 @@ struct simulation::impl {
         for (std::size_t i = 0; i < wl_earth.size(); ++i)
             moved = std::max(moved, std::hypot(wl_earth[i].x - wl_at_update[i].x, wl_earth[i].y - wl_at_update[i].y));
         if (moved < update_distance || moved == 0.0) return;
-        channel.absorb(inflated_waterline(), convex);
-        wl_at_update = wl_earth;
-        edges.update(channel.tiles(), channel.tile_size(), &channel.changed(), channel.tile_origin());
         ++updates;
+        wl_at_update = wl_earth;
+        if (m->options().channel_absorb == absorb_region::outside_box && convex) {
+            // channel U waterline == channel U waterline restricted to the tiles that hold a part
+            // of the waterline outside the channel. Those parts are found from the waterline
+            // pieces outside the channel (at any depth, so nothing below the contact tolerance is
+            // left to accumulate); each piece's box is grown by two segment lengths, which
+            // contains the region between the piece and the channel edge it has pushed past
+            // (penetrations are below 1.5 segment lengths: update distance plus one step).
+            const double g = m->mean_segment_length();
+            const double cap = 2.0 * g;
+            tiles_scratch.clear();
+            bool deep = false;
+            for (std::size_t i = 0; i < wl_earth.size() && !deep; ++i) {
+                const vec2& a = wl_earth[i];
+                const vec2& b = wl_earth[(i + 1) % wl_earth.size()];
+                pieces.clear();
+                geometry::clip_segment(edges, a, b, -1.0, cap, pieces);
+                for (const auto& pc : pieces) {
+                    if (pc.dm >= cap || pc.d0 >= cap || pc.d1 >= cap) deep = true;
+                    const double xa = a.x + pc.t0 * (b.x - a.x), ya = a.y + pc.t0 * (b.y - a.y);
+                    const double xb = a.x + pc.t1 * (b.x - a.x), yb = a.y + pc.t1 * (b.y - a.y);
+                    const auto ks = channel.tiles_over(std::min(xa, xb) - cap, std::max(xa, xb) + cap, std::min(ya, yb) - cap,
+                                                       std::max(ya, yb) + cap);
+                    tiles_scratch.insert(tiles_scratch.end(), ks.begin(), ks.end());
+                }
+            }
+            if (deep) {
+                channel.absorb(inflated_waterline(), convex);
+            } else {
+                if (tiles_scratch.empty()) {  // the waterline lies in the channel: nothing to absorb
+                    ++skipped_updates;
+                    return;
+                }
+                std::sort(tiles_scratch.begin(), tiles_scratch.end());
+                tiles_scratch.erase(std::unique(tiles_scratch.begin(), tiles_scratch.end()), tiles_scratch.end());
+                channel.absorb(inflated_waterline(), true, &tiles_scratch);
+            }
+        } else {
+            channel.absorb(inflated_waterline(), convex);
+        }
+        edges.update(channel.tiles(), channel.tile_size(), &channel.changed(), channel.tile_origin());
     }
 
     void step() {
@@ -374,5 +414,6 @@ std::vector<polygon_with_holes> simulation::channel() const { return impl_->chan
 double simulation::channel_area() const { return impl_->channel.area(); }
 std::int64_t simulation::channel_updates() const noexcept { return impl_->updates; }
 const model& simulation::get_model() const noexcept { return *impl_->m; }
+std::size_t simulation::channel_vertex_count() const noexcept { return impl_->channel.vertex_count(); }
 
 }  // namespace ihi

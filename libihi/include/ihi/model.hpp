@@ -45,6 +45,16 @@ enum class clearing_velocity {
     ship_speed,    ///< the ship's speed over ground at the centre of mass
 };
 
+/// What the channel absorbs at an update (issue 5: the exact union's cost is proportional to the
+/// channel vertices in the tiles it touches).
+enum class absorb_region {
+    /// default: the waterline clipped to the box (plus one segment length) around the waterline
+    /// pieces that lie outside the channel; nothing when the waterline is inside the channel
+    /// (re-entering its own channel). Needs a convex waterline, else the whole waterline.
+    outside_box,
+    whole_waterline,  ///< the reference: channel <- channel U waterline
+};
+
 /// Model options: module switches, formula choices, calibration constants, numerics.
 struct model_options {
     // --- module switches (a disabled module contributes exactly zero)
@@ -91,6 +101,7 @@ struct model_options {
     /// Side of the square tiles the channel is stored in, in waterline lengths; 0 = one polygon
     /// set for the whole channel (the reference implementation) [-].
     double channel_tile = 1.0;
+    absorb_region channel_absorb = absorb_region::outside_box;
 };
 
 /// Initial channel (open water and broken ice) at t = 0 (physics.md §2.2).

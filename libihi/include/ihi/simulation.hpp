@@ -54,6 +54,8 @@ public:
     double channel_area() const;
     /// Number of channel absorptions (exact Boolean unions) so far.
     std::int64_t channel_updates() const noexcept;
+    /// Vertices of the stored channel boundary (all tiles): a diagnostic of its size.
+    std::size_t channel_vertex_count() const noexcept;
     const model& get_model() const noexcept;
 
 private:

@@ -54,6 +54,53 @@ double perimeter(const ring& r) {
     return p;
 }
 
+// Clips a convex counter-clockwise ring to the tile box (Sutherland-Hodgman, in double; the
+// crossing with a border line is computed from the edge alone, so neighbouring tiles get
+// bit-identical border points and x or y exactly on the line).
+ring clip_convex_box(const ring& in, double x0, double x1, double y0, double y1) {
+    const struct { double x0, x1, y0, y1; } b{x0, x1, y0, y1};
+    ring cur = in;
+    auto pass = [&](auto inside, auto cross) {
+        ring out;
+        const std::size_t n = cur.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec2& p = cur[i];
+            const vec2& q = cur[(i + 1) % n];
+            const bool ip = inside(p), iq = inside(q);
+            if (ip) out.push_back(p);
+            if (ip != iq) out.push_back(cross(p, q));
+        }
+        cur.swap(out);
+    };
+    auto at_x = [](double X) {
+        return [X](const vec2& p, const vec2& q) {
+            // Orient the edge so that neighbouring tiles compute the same point.
+            const bool fwd = p.x < q.x || (p.x == q.x && p.y < q.y);
+            const vec2& a = fwd ? p : q;
+            const vec2& c = fwd ? q : p;
+            return vec2{X, a.y + (X - a.x) * (c.y - a.y) / (c.x - a.x)};
+        };
+    };
+    auto at_y = [](double Y) {
+        return [Y](const vec2& p, const vec2& q) {
+            const bool fwd = p.y < q.y || (p.y == q.y && p.x < q.x);
+            const vec2& a = fwd ? p : q;
+            const vec2& c = fwd ? q : p;
+            return vec2{a.x + (Y - a.y) * (c.x - a.x) / (c.y - a.y), Y};
+        };
+    };
+    pass([&](const vec2& p) { return p.x >= b.x0; }, at_x(b.x0));
+    if (cur.size() >= 3) pass([&](const vec2& p) { return p.x <= b.x1; }, at_x(b.x1));
+    if (cur.size() >= 3) pass([&](const vec2& p) { return p.y >= b.y0; }, at_y(b.y0));
+    if (cur.size() >= 3) pass([&](const vec2& p) { return p.y <= b.y1; }, at_y(b.y1));
+    // Drop repeated points (a vertex exactly on a border line).
+    ring out;
+    for (const vec2& v : cur)
+        if (out.empty() || v.x != out.back().x || v.y != out.back().y) out.push_back(v);
+    while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
+    return out;
+}
+
 }  // namespace
 
 double signed_area(const ring& r) noexcept {
@@ -189,57 +236,14 @@ struct channel_tracker::impl {
         return out;
     }
 
-    // Clips a convex counter-clockwise ring to the tile box (Sutherland-Hodgman, in double; the
-    // crossing with a border line is computed from the edge alone, so neighbouring tiles get
-    // bit-identical border points and x or y exactly on the line).
-    static ring clip_convex(const ring& in, const box& b) {
-        ring cur = in;
-        auto pass = [&](auto inside, auto cross) {
-            ring out;
-            const std::size_t n = cur.size();
-            for (std::size_t i = 0; i < n; ++i) {
-                const vec2& p = cur[i];
-                const vec2& q = cur[(i + 1) % n];
-                const bool ip = inside(p), iq = inside(q);
-                if (ip) out.push_back(p);
-                if (ip != iq) out.push_back(cross(p, q));
-            }
-            cur.swap(out);
-        };
-        auto at_x = [](double X) {
-            return [X](const vec2& p, const vec2& q) {
-                // Orient the edge so that neighbouring tiles compute the same point.
-                const bool fwd = p.x < q.x || (p.x == q.x && p.y < q.y);
-                const vec2& a = fwd ? p : q;
-                const vec2& c = fwd ? q : p;
-                return vec2{X, a.y + (X - a.x) * (c.y - a.y) / (c.x - a.x)};
-            };
-        };
-        auto at_y = [](double Y) {
-            return [Y](const vec2& p, const vec2& q) {
-                const bool fwd = p.y < q.y || (p.y == q.y && p.x < q.x);
-                const vec2& a = fwd ? p : q;
-                const vec2& c = fwd ? q : p;
-                return vec2{a.x + (Y - a.y) * (c.x - a.x) / (c.y - a.y), Y};
-            };
-        };
-        pass([&](const vec2& p) { return p.x >= b.x0; }, at_x(b.x0));
-        if (cur.size() >= 3) pass([&](const vec2& p) { return p.x <= b.x1; }, at_x(b.x1));
-        if (cur.size() >= 3) pass([&](const vec2& p) { return p.y >= b.y0; }, at_y(b.y0));
-        if (cur.size() >= 3) pass([&](const vec2& p) { return p.y <= b.y1; }, at_y(b.y1));
-        // Drop repeated points (a vertex exactly on a border line).
-        ring out;
-        for (const vec2& v : cur)
-            if (out.empty() || v.x != out.back().x || v.y != out.back().y) out.push_back(v);
-        while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
-        return out;
-    }
+    static ring clip_convex(const ring& in, const box& b) { return clip_convex_box(in, b.x0, b.x1, b.y0, b.y1); }
 
     // tile <- tile U (polygon n tile box). `convex`: the polygon is convex (clipped in double).
-    void add(const cgal_polygon& p, const ring& pd, bool convex) {
+    void add(const cgal_polygon& p, const ring& pd, bool convex, const std::vector<tile_key>* only = nullptr) {
         const CGAL::Bbox_2 bb = p.bbox();
         changed.clear();
         for (tile_key k : tiles_over(bb.xmin(), bb.xmax(), bb.ymin(), bb.ymax())) {
+            if (only && !std::binary_search(only->begin(), only->end(), k)) continue;
             const box b = box_of(k);
             cgal_set piece;
             const bool inside = bb.xmin() >= b.x0 && bb.xmax() <= b.x1 && bb.ymin() >= b.y0 && bb.ymax() <= b.y1;
@@ -301,7 +305,7 @@ channel_tracker& channel_tracker::operator=(const channel_tracker& o) {
     return *this;
 }
 
-void channel_tracker::absorb(const ring& polygon, bool convex) {
+void channel_tracker::absorb(const ring& polygon, bool convex, const std::vector<tile_key>* only_tiles) {
     cgal_polygon p = to_cgal(polygon);
     if (!convex && !p.is_simple())
         throw error(errc::geometry_error, "channel update: the waterline polygon is not simple");
@@ -309,7 +313,19 @@ void channel_tracker::absorb(const ring& polygon, bool convex) {
         if (convex) throw error(errc::geometry_error, "channel update: a convex waterline must be counter-clockwise");
         p.reverse_orientation();
     }
-    impl_->add(p, polygon, convex);
+    if (only_tiles && !std::is_sorted(only_tiles->begin(), only_tiles->end()))
+        throw error(errc::illegal_state, "channel update: the tile list must be sorted");
+    impl_->add(p, polygon, convex, only_tiles);
+}
+
+std::vector<tile_key> channel_tracker::tiles_over(double xmin, double xmax, double ymin, double ymax) const {
+    return impl_->tiles_over(xmin, xmax, ymin, ymax);
+}
+
+ring clip_convex_to_box(const ring& convex, double x0, double x1, double y0, double y1) {
+    ring r = clip_convex_box(convex, x0, x1, y0, y1);
+    if (r.size() < 3) r.clear();
+    return r;
 }
 
 bool is_convex(const ring& r) { return r.size() >= 3 && to_cgal(r).is_convex(); }

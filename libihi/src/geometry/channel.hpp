@@ -39,7 +39,11 @@ public:
     /// simplified and checked. Throws ihi::error{errc::geometry_error} on failure.
     /// `convex`: the caller guarantees a convex counter-clockwise polygon (clipped to the tiles in
     /// double precision instead of by an exact intersection).
-    void absorb(const ring& polygon, bool convex = false);
+    /// `only_tiles` (sorted): update only these tiles (the caller guarantees that the polygon
+    /// lies in the channel in every other tile it overlaps).
+    void absorb(const ring& polygon, bool convex = false, const std::vector<tile_key>* only_tiles = nullptr);
+    /// Keys of the tiles overlapped by a box (one key when untiled).
+    std::vector<tile_key> tiles_over(double xmin, double xmax, double ymin, double ymax) const;
 
     /// The channel after the last update, in double precision, merged across tiles (an exact
     /// union of the tiles: costly, for output).
@@ -58,6 +62,10 @@ private:
     struct impl;
     std::unique_ptr<impl> impl_;
 };
+
+/// A convex counter-clockwise ring clipped to the box [x0, x1] x [y0, y1] (Sutherland-Hodgman in
+/// double; points on a box side have that coordinate exactly). Fewer than 3 points: empty.
+ring clip_convex_to_box(const ring& convex, double x0, double x1, double y0, double y1);
 
 /// CGAL orientation predicate on a ring (exact). True if counter-clockwise in (x, y) numbers.
 bool is_counterclockwise(const ring& r);

@@ -40,6 +40,11 @@ inline const choice_list<clearing_velocity>& clearing_velocity_names() {
                                                   {"ship_speed", clearing_velocity::ship_speed}};
     return v;
 }
+inline const choice_list<absorb_region>& absorb_region_names() {
+    static const choice_list<absorb_region> v{{"outside_box", absorb_region::outside_box},
+                                              {"whole_waterline", absorb_region::whole_waterline}};
+    return v;
+}
 
 template <class E>
 const char* name_of(const choice_list<E>& list, E e) {

@@ -396,7 +396,8 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                     {"channel_update_distance", o.channel_update_distance},
                     {"contact_tolerance", o.contact_tolerance},
                     {"channel_simplify", o.channel_simplify},
-                    {"channel_tile", o.channel_tile}};
+                    {"channel_tile", o.channel_tile},
+                    {"channel_absorb", io::name_of(io::absorb_region_names(), o.channel_absorb)}};
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [k, v] : s.manoeuvre->parameters()) params[k] = v;
     j["scenario"]["manoeuvre_parameters"] = params;
