@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "bench.hpp"
+#include "validate.hpp"
 #include "ihi/ihi.hpp"
 
 namespace {
@@ -92,6 +93,17 @@ int main(int argc, char** argv) {
     bench->add_option("-o,--output", bench_json, "JSON file to write (default bench.json)");
     bench->add_option("--hull", bench_hull, "hull file (default hulls/terry_fox_model.toml)");
 
+    auto* val = app.add_subcommand("validate", "run the Terry Fox matrix and write the comparison report (report.html, results.json)");
+    validate_options vo;
+    val->add_option("-o,--output", vo.out, "output directory (written complete or not at all)")->required();
+    val->add_option("--measured", vo.measured, "measured-data CSV (validation/README.md)");
+    val->add_option("--cases", vo.cases, "comma-separated globs over case ids, e.g. 'straight_*,turn_r10_v030'");
+    val->add_option("-j,--jobs", vo.jobs, "parallel simulations (default: one per core)")->check(CLI::Range(0, 1024));
+    val->add_option("--matrix", vo.matrix, "folder of case scenario files (default validation/terry_fox)");
+    val->add_flag("--quick", vo.quick, "statistics windows cut to a quarter (for tests)");
+    bool no_checks = false;
+    val->add_flag("--no-checks", no_checks, "skip the numerical checks (dt, segments, Froude scaling)");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*run) {
@@ -120,6 +132,12 @@ int main(int argc, char** argv) {
             ihi::save_hull(h, hull_out, header);
             fmt::print("wrote {} ({} nodes per side, L {:.4g} m, B {:.4g} m, T {:.4g} m, mass {:.4g} kg)\n", hull_out,
                        h.starboard.size(), h.length, h.beam, h.draught, h.mass);
+        } else if (*val) {
+            vo.checks = !no_checks;
+            out_dir = vo.out;
+            std::signal(SIGINT, on_signal);
+            std::signal(SIGTERM, on_signal);
+            return run_validate(vo, &g_stop);
         } else if (*bench) {
             return run_bench(bench_hull, bench_quick, bench_json);
         } else if (*check) {

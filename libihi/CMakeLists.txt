@@ -34,6 +34,7 @@ add_library(ihi STATIC
   src/io/scenario.cpp
   src/io/hull_io.cpp
   src/io/run_output.cpp
+  src/io/measured.cpp
 )
 add_library(ihi::ihi ALIAS ihi)
 target_include_directories(ihi

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Installs ihi's build dependencies from Debian packages. Idempotent: quiet and fast when all is present.
+# `--browser` adds Chromium and Python for the report-in-a-browser test (label validation).
 set -euo pipefail
 PKGS=(build-essential cmake g++ pkg-config
       libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev)
+if [ "${1:-}" = "--browser" ]; then PKGS=(chromium python3 fonts-dejavu-core); fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

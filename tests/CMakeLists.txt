@@ -27,6 +27,7 @@ ihi_add_test_executable(ihi_unit_tests unit
   motion/manoeuvres_test.cpp
   hull_test.cpp
   io/input_errors_test.cpp
+  io/measured_test.cpp
 )
 ihi_add_test_executable(ihi_integration_tests integration
   simulation_test.cpp
@@ -48,3 +49,9 @@ target_compile_definitions(ihi_c_api_test PRIVATE IHI_SOURCE_DIR="${PROJECT_SOUR
 set_target_properties(ihi_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 add_test(NAME c_api COMMAND ihi_c_api_test)
 set_tests_properties(c_api PROPERTIES LABELS "integration;c_api")
+
+# The validation report in a real browser (headless Chromium); run by .ci/run.
+add_test(NAME validation_report_in_browser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/browser_test.sh $<TARGET_FILE:ihi_cli> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/validation_browser)
+set_tests_properties(validation_report_in_browser PROPERTIES LABELS validation TIMEOUT 600)

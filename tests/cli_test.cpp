@@ -134,3 +134,72 @@ TEST(Cli, UnwritableDestinationIsAClearError) {
     EXPECT_NE(r.output.find("cannot create the output's parent directory"), std::string::npos) << r.output;
     fs::remove_all(dir);
 }
+
+namespace {
+// The reduced matrix of the default test run: a case for every figure, shortened windows.
+const char* const reduced_cases =
+    "straight_v010,straight_v030,straight_v060,straight_v030_35kpa,turn_r10_v030,turn_r50_v030,drift_r10_v030_m10,"
+    "drift_r10_v030_p00,drift_r10_v030_p20,pure_sway_v060,pure_yaw_v060";
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+TEST(CliValidate, ReducedMatrixWritesReportAndResultsWithComparisons) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // Synthetic measured data: straight_v030 X = -100 N (+-15 %: the prediction, about -103 N,
+    // is inside), turn_r10_v030 N = -100 N m with a 10 % tolerance (the prediction, about
+    // -228 N m, is outside), and a case that is not run (compared nowhere, counted).
+    const fs::path meas = dir / "measured.csv";
+    std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n"
+                        << "straight_v030,X,-0.1,kN,,synthetic,\n"
+                        << "turn_r10_v030,N,-100,N*m,,synthetic,10\n"
+                        << "backing_v020,X,-50,N,,synthetic,\n";
+    const fs::path out = dir / "report";
+    const result r = run("validate --quick -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") + " --cases " + reduced_cases +
+                         " --measured " + meas.string() + " -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string html = slurp(out / "report.html");
+    for (const char* id : {"fig1", "fig2", "fig3a", "fig3b", "fig4a", "fig4b", "fig5a", "fig5b", "fig5c", "fig5d", "fig6a", "fig6b", "fig6c", "fig7"})
+        EXPECT_NE(html.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+    EXPECT_EQ(html.find("no data: no case of this figure was run"), std::string::npos);
+    EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no network resources
+    const std::string js = slurp(out / "results.json");
+    EXPECT_NE(js.find("\"cases\": 11"), std::string::npos) << js.substr(0, 400);
+    EXPECT_NE(js.find("\"compared\": 2"), std::string::npos);
+    EXPECT_NE(js.find("\"inside_tolerance\": 1"), std::string::npos);
+    EXPECT_NE(js.find("\"measured_for_cases_not_run\": 1"), std::string::npos);
+    // Every numerical check inside its tolerance (dt, segments: 2 %; Froude: 1 %).
+    EXPECT_EQ(js.find("\"ok\": false"), std::string::npos);
+    EXPECT_NE(js.find("\"ok\": true"), std::string::npos);
+    for (const auto& e : fs::directory_iterator(dir)) EXPECT_TRUE(e.path() == meas || e.path() == out) << e.path();
+    fs::remove_all(dir);
+}
+
+TEST(CliValidate, BadMeasuredFileFailsBeforeRunningAndWritesNothing) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_bad";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path meas = dir / "measured.csv";
+    std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source\nstraight_v030,X,-100,kg,,x\n";
+    const fs::path out = dir / "report";
+    const std::string matrix = ihi::test::source_path("validation/terry_fox");
+    result r = run("validate --matrix " + matrix + " --measured " + meas.string() + " -o " + out.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.output, "ihi: " + meas.string() + ":2: unit: unit 'kg' does not fit quantity X (allowed: N, kN, MN)\n");
+    std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source\nstraight_v999,X,-100,N,,x\n";
+    r = run("validate --matrix " + matrix + " --measured " + meas.string() + " -o " + out.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find(meas.string() + ":2: case_id: unknown case 'straight_v999' (allowed: backing_v020, "), std::string::npos)
+        << r.output;
+    r = run("validate --matrix " + matrix + " --cases 'nothing_*' -o " + out.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("--cases: 'nothing_*' selects no case"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path(), meas);
+    fs::remove_all(dir);
+}

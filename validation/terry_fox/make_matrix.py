@@ -76,3 +76,10 @@ write("star_v020", "Terry Fox model, 'star' manoeuvre: 4 ahead/astern pairs at 0
       'type = "star"\nspeed = 0.2\nleg_duration = 30.0\nramp = 3.0\nturn_duration = 10.0\nheading_change_deg = 45.0\nlegs = 4\nduration = 270.0\n',
       10.0, "after the first speed ramp; the star has no steady state, the window is the whole manoeuvre",
       extra="snapshot_every = 60.0\n")
+
+# The measured-data template (validation/README.md): every case, every quantity, empty values.
+with open(os.path.join(HERE, "measured_template.csv"), "w") as f:
+    f.write("case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n")
+    for name in sorted(n[:-5] for n in os.listdir(HERE) if n.endswith(".toml")):
+        for q, unit in (("X", "N"), ("Y", "N"), ("N", "N*m"), ("channel_width", "m")):
+            f.write(f"{name},{q},,{unit},,,\n")

@@ -12,4 +12,5 @@
 #include "ihi/scenario.hpp"
 #include "ihi/simulation.hpp"
 #include "ihi/units.hpp"
+#include "ihi/validation.hpp"
 #include "ihi/version.hpp"

@@ -1,0 +1,17 @@
+#pragma once
+#include <atomic>
+#include <string>
+
+struct validate_options {
+    std::string matrix = "validation/terry_fox";  ///< folder of scenario files (one case each)
+    std::string measured;                         ///< measured-data CSV (optional)
+    std::string cases;                            ///< comma-separated globs over case ids (empty = all)
+    int jobs = 0;                                 ///< parallel simulations (0 = one per core)
+    std::string out;                              ///< output directory
+    bool quick = false;                           ///< statistics window cut to a quarter (tests)
+    bool checks = true;                           ///< run the numerical checks (figure 7)
+};
+
+/// `ihi validate`: runs the matrix, compares with measured data, writes report.html and
+/// results.json (and runs/<case>/) into `out`, complete or not at all. Returns the exit code.
+int run_validate(const validate_options& o, const std::atomic<bool>* cancel);
