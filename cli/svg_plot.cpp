@@ -34,7 +34,7 @@ void pad(range& r) {
         r.hi = 1.0;
     }
     if (r.hi - r.lo < 1e-12 * std::max(1.0, std::abs(r.hi))) {
-        const double d = std::max(1e-9, 0.1 * std::abs(r.hi));
+        const double d = std::abs(r.hi) > 0.0 ? 0.1 * std::abs(r.hi) : 1.0;
         r.lo -= d;
         r.hi += d;
     }
@@ -171,6 +171,19 @@ std::string render_svg(const chart& c) {
     // Legend.
     double ly = mt + 14;
     o += "<g class=\"legend\">\n";
+    {
+        int n = 0;
+        std::size_t longest = 0;
+        for (const auto& s : c.data)
+            if (s.legend && !s.name.empty()) {
+                ++n;
+                longest = std::max(longest, s.name.size());
+            }
+        if (n > 0)
+            o += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"white\" fill-opacity=\"0.85\" "
+                             "stroke=\"#ddd\"/>\n",
+                             ml + 4, mt + 3, 40.0 + 6.6 * static_cast<double>(longest), 15.0 * n + 4);
+    }
     for (const auto& s : c.data) {
         if (!s.legend || s.name.empty()) continue;
         const double lx = ml + 10;

@@ -635,7 +635,7 @@ int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
     h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ihi validation report: Terry Fox matrix</title>\n<style>\n"
          "body{font-family:sans-serif;margin:24px;max-width:1320px;color:#222;background:#fff}table{border-collapse:collapse;margin:8px 0 18px}"
          "td,th{border:1px solid #bbb;padding:3px 7px;font-size:13px;text-align:right}th{background:#eee}td.l,th.l{text-align:left}"
-         ".fig{display:inline-block;vertical-align:top;margin:8px;max-width:640px}.cap{font-size:12px;color:#444}.bad{color:#b00;font-weight:bold}"
+         ".fig{display:inline-block;vertical-align:top;margin:8px;width:630px}.cap{font-size:12px;color:#444}.bad{color:#b00;font-weight:bold}"
          ".ok{color:#070}</style></head>\n<body>\n";
     std::time_t now = std::time(nullptr);
     char date[32];
