@@ -24,6 +24,7 @@ add_library(ihi STATIC
   src/simulation.cpp
   src/statistics.cpp
   src/geometry/contact.cpp
+  src/geometry/fast_union.cpp
   src/forces/ice_mechanics.cpp
   src/forces/breaking.cpp
   src/forces/clearing.cpp
@@ -36,6 +37,8 @@ add_library(ihi STATIC
   src/io/run_output.cpp
   src/io/measured.cpp
 )
+# Boost.Geometry's inlined code trips GCC's maybe-uninitialized analysis (false positives).
+set_source_files_properties(src/geometry/fast_union.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 add_library(ihi::ihi ALIAS ihi)
 target_include_directories(ihi
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

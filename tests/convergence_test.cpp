@@ -93,6 +93,29 @@ TEST(Convergence, AbsorbingOnlyTheOutsideTilesIsExact) {
         EXPECT_NEAR(ra.total.X.mean, rb.total.X.mean, 1e-6 * std::abs(rb.total.X.mean) + 1e-9);
         EXPECT_NEAR(ra.total.Y.mean, rb.total.Y.mean, 1e-6 * std::abs(rb.total.X.mean) + 1e-9);
         EXPECT_NEAR(ra.total.N.mean, rb.total.N.mean, 1e-6 * std::abs(rb.total.X.mean) + 1e-9);
-        EXPECT_NEAR(ra.channel_width_mean, rb.channel_width_mean, 1e-9);
+        EXPECT_NEAR(ra.channel_width_mean, rb.channel_width_mean, 1e-7);
+    }
+}
+
+TEST(Convergence, DoublePrecisionUnionAgreesWithTheExactOne) {
+    // channel_union = fast_double (Boost.Geometry, certified valid, exact CGAL as the fallback)
+    // against exact (CGAL Epeck for every update). Both results are rounded to doubles, so the
+    // channels differ by rounding and simplification (< 1e-7 m, far below the contact tolerance
+    // of 6.4e-7 m): loads agree to 1e-6 of |X| on a straight run, a turn with drift and pure sway.
+    std::vector<scenario> cases;
+    cases.push_back(test::straight_scenario(0.3, 20.0, 10.0));
+    cases.push_back(test::straight_scenario(0.6, 16.0, 8.0));
+    cases.back().manoeuvre = make_constant_radius(0.6, 10.0, units::deg_to_rad(10.0), turn_direction::port);
+    cases.push_back(test::straight_scenario(0.6, 30.0, 10.0));
+    cases.back().manoeuvre = make_pure_sway(0.6, 0.5, 20.0);
+    for (const scenario& a : cases) {
+        scenario b = a;
+        b.model.options.channel_union = channel_boolean::exact;
+        const run_result ra = run_scenario(a), rb = run_scenario(b);
+        const double tol = 1e-6 * std::abs(rb.total.X.mean);
+        EXPECT_NEAR(ra.total.X.mean, rb.total.X.mean, tol);
+        EXPECT_NEAR(ra.total.Y.mean, rb.total.Y.mean, tol);
+        EXPECT_NEAR(ra.total.N.mean, rb.total.N.mean, tol);
+        EXPECT_NEAR(ra.channel_width_mean, rb.channel_width_mean, 1e-7);
     }
 }

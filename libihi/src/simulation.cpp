@@ -90,7 +90,8 @@ struct simulation::impl {
                   m->options().contact_tolerance * m->mean_segment_length(),
                   // Tile grid centred on the start, so a straight track runs along tile middles.
                   vec2{initial.pose.x - 0.5 * m->options().channel_tile * m->def().hull.length,
-                       initial.pose.y - 0.5 * m->options().channel_tile * m->def().hull.length}),
+                       initial.pose.y - 0.5 * m->options().channel_tile * m->def().hull.length},
+                  m->options().channel_union == channel_boolean::fast_double),
           state(initial), pending(initial) {
         const auto& o = m->options();
         update_distance = o.channel_update_distance * m->mean_segment_length();

@@ -94,3 +94,38 @@ TEST(Channel, TiledChannelEqualsUntiled) {
             }
         }
 }
+
+TEST(Channel, DoublePrecisionUnionEqualsExactUnion) {
+    // A rotating, advancing convex octagon absorbed 200 times into tiles of 0.7 m (shared tile
+    // borders, holes where the path crosses itself): the fast double-precision path and the
+    // exact path give the same channel up to rounding and simplification (tolerance 1e-9 m, which
+    // may accumulate along nearly straight chains): area to 1e-9 relative, distances to 1e-7 m,
+    // the same contains() answers on a grid; the fast path handles (nearly) every update itself.
+    channel_tracker exact({square(-2, -1, 2)}, 0.7, 1e-9, 1e-9, {0.05, 0.03}, false);
+    channel_tracker fast({square(-2, -1, 2)}, 0.7, 1e-9, 1e-9, {0.05, 0.03}, true);
+    for (int k = 0; k < 200; ++k) {
+        const double t = 0.05 * k, cx = 2.0 * std::sin(t), cy = 1.5 * std::sin(2.0 * t), psi = 0.7 * t;
+        ring r;
+        for (int i = 0; i < 8; ++i) {
+            const double rx = 0.6, ry = 0.25;
+            const double bx = rx * std::cos(2.0 * M_PI * i / 8.0), by = ry * std::sin(2.0 * M_PI * i / 8.0);
+            r.push_back({cx + std::cos(psi) * bx - std::sin(psi) * by, cy + std::sin(psi) * bx + std::cos(psi) * by});
+        }
+        exact.absorb(r, true);
+        fast.absorb(r, true);
+    }
+    EXPECT_NEAR(fast.area(), exact.area(), 1e-9 * exact.area());
+    EXPECT_EQ(exact.fast_unions(), 0);
+    EXPECT_GT(fast.fast_unions(), 400);
+    EXPECT_LT(fast.exact_fallbacks(), fast.fast_unions() / 20);
+    channel_index ie, iff;
+    ie.update(exact.tiles(), exact.tile_size(), nullptr, exact.tile_origin());
+    iff.update(fast.tiles(), fast.tile_size(), nullptr, fast.tile_origin());
+    for (double x = -2.6; x < 2.8; x += 0.0731)
+        for (double y = -2.0; y < 2.0; y += 0.0617) {
+            ASSERT_EQ(ie.contains({x, y}), iff.contains({x, y})) << x << " " << y;
+            if (!ie.contains({x, y})) {
+                EXPECT_NEAR(ie.distance({x, y}, 10.0), iff.distance({x, y}, 10.0), 1e-7) << x << " " << y;
+            }
+        }
+}

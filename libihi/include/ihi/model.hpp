@@ -55,6 +55,14 @@ enum class absorb_region {
     whole_waterline,  ///< the reference: channel <- channel U waterline
 };
 
+/// Boolean operation of the channel update (issue 5).
+enum class channel_boolean {
+    /// default: a double-precision union (Boost.Geometry) per tile, accepted only when its result
+    /// is a valid polygon set, else the exact CGAL union; the result is rounded the same way.
+    fast_double,
+    exact,  ///< the reference: CGAL's exact union (Epeck) for every update
+};
+
 /// Model options: module switches, formula choices, calibration constants, numerics.
 struct model_options {
     // --- module switches (a disabled module contributes exactly zero)
@@ -102,6 +110,7 @@ struct model_options {
     /// set for the whole channel (the reference implementation) [-].
     double channel_tile = 1.0;
     absorb_region channel_absorb = absorb_region::outside_box;
+    channel_boolean channel_union = channel_boolean::fast_double;
 };
 
 /// Initial channel (open water and broken ice) at t = 0 (physics.md §2.2).

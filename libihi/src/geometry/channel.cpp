@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "geometry/fast_union.hpp"
 #include "ihi/error.hpp"
 
 namespace ihi::geometry {
@@ -124,6 +125,8 @@ struct channel_tracker::impl {
     double ox = 0.0, oy = 0.0;  // origin of the tile grid [m]
     double simplify_tol = 0.0;
     double min_hole_width = 0.0;
+    bool fast = false;  // double-precision union first, exact CGAL as the fallback
+    std::int64_t fast_unions = 0, exact_fallbacks = 0;
     std::map<tile_key, std::vector<polygon_with_holes>> tiles;
     std::vector<tile_key> changed;
 
@@ -173,9 +176,15 @@ struct channel_tracker::impl {
         return r;
     }
 
-    bool round_ring(const cgal_polygon& p, const box& b, ring& out) const {
-        ring raw = to_double(p);
+    bool round_ring(const cgal_polygon& p, const box& b, ring& out) const { return finish_ring(to_double(p), b, out); }
+
+    // Simplified if the result stays simple (exact CGAL test), else as it is if that is simple.
+    bool finish_ring(ring raw, const box& b, ring& out, bool check = true) const {
         ring simp = simplify_ring(raw, b);
+        if (!check) {
+            out.swap(simp);
+            return out.size() >= 3;
+        }
         if (simp.size() >= 3 && is_simple(simp)) {
             out.swap(simp);
             return true;
@@ -225,6 +234,42 @@ struct channel_tracker::impl {
         return next;
     }
 
+    // The fast path's result, finished like round_set(): simplified, checked, slivers dropped.
+    // Simplification is checked once on the whole set (Boost.Geometry validity, in double); if
+    // it broke validity the unsimplified (valid) union is kept.
+    bool finish_set(const std::vector<polygon_with_holes>& u, const box& b, std::vector<polygon_with_holes>& next) const {
+        if (finish_set_unchecked(u, b, next, true) && is_valid_set(next)) return true;
+        return finish_set_unchecked(u, b, next, false);
+    }
+
+    bool finish_set_unchecked(const std::vector<polygon_with_holes>& u, const box& b, std::vector<polygon_with_holes>& next,
+                              bool simplify) const {
+        next.clear();
+        for (const polygon_with_holes& p : u) {
+            polygon_with_holes out;
+            if (!simplify) {
+                out.outer = p.outer;
+                for (const ring& h : p.holes)
+                    if (2.0 * std::abs(signed_area(h)) / perimeter(h) >= min_hole_width) out.holes.push_back(h);
+                next.push_back(std::move(out));
+                continue;
+            }
+            if (!finish_ring(p.outer, b, out.outer, false)) {
+                if (std::abs(signed_area(p.outer)) < min_hole_width * min_hole_width) continue;
+                return false;
+            }
+            for (const ring& h : p.holes) {
+                ring hole;
+                if (!finish_ring(h, b, hole, false)) continue;
+                const double a = std::abs(signed_area(hole));
+                if (2.0 * a / perimeter(hole) < min_hole_width) continue;
+                out.holes.push_back(std::move(hole));
+            }
+            next.push_back(std::move(out));
+        }
+        return true;
+    }
+
     // Tiles overlapped by a bounding box.
     std::vector<tile_key> tiles_over(double xmin, double xmax, double ymin, double ymax) const {
         if (tile <= 0.0) return {make_tile_key(0, 0)};
@@ -247,6 +292,21 @@ struct channel_tracker::impl {
             const box b = box_of(k);
             cgal_set piece;
             const bool inside = bb.xmin() >= b.x0 && bb.xmax() <= b.x1 && bb.ymin() >= b.y0 && bb.ymax() <= b.y1;
+            if (fast && tile > 0.0 && convex) {
+                // Double-precision union (Boost.Geometry), certified valid, else the exact path.
+                const ring c = inside ? pd : clip_convex(pd, b);
+                if (c.size() < 3 || std::abs(signed_area(c)) <= 0.0) continue;
+                static const std::vector<polygon_with_holes> none;
+                auto it = tiles.find(k);
+                std::vector<polygon_with_holes> u, next;
+                if (fast_union(it != tiles.end() ? it->second : none, c, b.x0, b.x1, b.y0, b.y1, 1e-9, u) && finish_set(u, b, next)) {
+                    tiles[k] = std::move(next);
+                    changed.push_back(k);
+                    ++fast_unions;
+                    continue;
+                }
+                ++exact_fallbacks;
+            }
             if (tile > 0.0 && convex && !inside) {
                 const ring c = clip_convex(pd, b);
                 if (c.size() < 3 || std::abs(signed_area(c)) <= 0.0) continue;
@@ -275,8 +335,9 @@ struct channel_tracker::impl {
 };
 
 channel_tracker::channel_tracker(const std::vector<ring>& initial, double tile_size, double simplify_tol,
-                                 double min_hole_width, vec2 tile_origin)
+                                 double min_hole_width, vec2 tile_origin, bool fast_double_union)
     : impl_(std::make_unique<impl>()) {
+    impl_->fast = fast_double_union;
     impl_->tile = tile_size;
     impl_->ox = tile_origin.x;
     impl_->oy = tile_origin.y;
@@ -344,6 +405,8 @@ std::vector<polygon_with_holes> channel_tracker::view() const {
 
 const std::map<tile_key, std::vector<polygon_with_holes>>& channel_tracker::tiles() const noexcept { return impl_->tiles; }
 const std::vector<tile_key>& channel_tracker::changed() const noexcept { return impl_->changed; }
+std::int64_t channel_tracker::exact_fallbacks() const noexcept { return impl_->exact_fallbacks; }
+std::int64_t channel_tracker::fast_unions() const noexcept { return impl_->fast_unions; }
 double channel_tracker::tile_size() const noexcept { return impl_->tile; }
 vec2 channel_tracker::tile_origin() const noexcept { return {impl_->ox, impl_->oy}; }
 

@@ -29,8 +29,10 @@ public:
     /// `simplify_tol` [m]: vertices closer than this to the line through their neighbours are
     /// removed after each union (never vertices on tile borders); `min_hole_width` [m]: holes
     /// (islands of intact ice) thinner than this are dropped.
+    /// `fast_double_union`: tile updates with a convex polygon try a double-precision union
+    /// (Boost.Geometry, result certified valid) before the exact CGAL one.
     channel_tracker(const std::vector<ring>& initial, double tile_size, double simplify_tol, double min_hole_width,
-                    vec2 tile_origin = {});
+                    vec2 tile_origin = {}, bool fast_double_union = false);
     ~channel_tracker();
     channel_tracker(const channel_tracker&);
     channel_tracker& operator=(const channel_tracker&);
@@ -53,6 +55,9 @@ public:
     /// Tiles changed by the last absorb().
     const std::vector<tile_key>& changed() const noexcept;
     double tile_size() const noexcept;
+    /// Tile updates done by the double-precision path, and those it handed to the exact path.
+    std::int64_t fast_unions() const noexcept;
+    std::int64_t exact_fallbacks() const noexcept;
     vec2 tile_origin() const noexcept;
     double area() const noexcept;
     /// Total number of vertices of the view.

@@ -174,6 +174,7 @@ void channel_index::update(const std::map<std::int64_t, std::vector<polygon_with
         tiles_[k] = channel_edges(v, tile_ > 0.0 ? tile_ / 32.0 : 0.0);
     };
     if (!changed) {
+        last_ = nullptr;
         tiles_.clear();
         for (const auto& [k, v] : tiles) build(k, v);
         return;
@@ -184,35 +185,18 @@ void channel_index::update(const std::map<std::int64_t, std::vector<polygon_with
     }
 }
 
-std::vector<const channel_edges*> channel_index::tiles_over(double xmin, double xmax, double ymin, double ymax) const {
-    std::vector<const channel_edges*> out;
-    if (tile_ <= 0.0) {
-        for (const auto& [k, t] : tiles_) out.push_back(&t);
-        return out;
-    }
-    const int i0 = static_cast<int>(std::floor((xmin - origin_.x) / tile_)), i1 = static_cast<int>(std::floor((xmax - origin_.x) / tile_));
-    const int j0 = static_cast<int>(std::floor((ymin - origin_.y) / tile_)), j1 = static_cast<int>(std::floor((ymax - origin_.y) / tile_));
-    for (int i = i0; i <= i1; ++i)
-        for (int j = j0; j <= j1; ++j) {
-            auto it = tiles_.find(make_tile_key(i, j));
-            if (it != tiles_.end()) out.push_back(&it->second);
-        }
-    return out;
-}
-
 bool channel_index::contains(const vec2& p) const noexcept {
     // The tile holding p decides: its polygons are the channel within the tile.
-    const auto t = tiles_over(p.x, p.x, p.y, p.y);
-    for (const auto* e : t)
-        if (e->contains(p)) return true;
-    return false;
+    bool in = false;
+    for_each_tile(p.x, p.x, p.y, p.y, [&](const channel_edges& e) { in = in || e.contains(p); });
+    return in;
 }
 
 double channel_index::distance(const vec2& p, double cap) const noexcept {
     // Tile-border edges lie in the closure of the channel, so for points outside the channel the
     // nearest edge over all tiles is a real boundary edge.
     double d = cap;
-    for (const auto* t : tiles_over(p.x - cap, p.x + cap, p.y - cap, p.y + cap)) d = std::min(d, t->distance(p, d));
+    for_each_tile(p.x - cap, p.x + cap, p.y - cap, p.y + cap, [&](const channel_edges& t) { d = std::min(d, t.distance(p, d)); });
     return d;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Contact clipping in double precision against a view of the channel (no CGAL here).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -72,6 +73,17 @@ void channel_edges::for_each_in_box(double xmin, double xmax, double ymin, doubl
 class channel_index {
 public:
     channel_index() = default;
+    // Copies never share the lookup cache (it points into the owner's map).
+    channel_index(const channel_index& o) : tile_(o.tile_), origin_(o.origin_), tiles_(o.tiles_) {}
+    channel_index& operator=(const channel_index& o) {
+        tile_ = o.tile_;
+        origin_ = o.origin_;
+        tiles_ = o.tiles_;
+        last_ = nullptr;
+        return *this;
+    }
+    channel_index(channel_index&&) = default;  // map nodes move with the map: the cache stays valid
+    channel_index& operator=(channel_index&&) = default;
     /// Re-indexes the tiles in `changed` (all tiles if `changed` is null).
     void update(const std::map<std::int64_t, std::vector<polygon_with_holes>>& tiles, double tile_size,
                 const std::vector<std::int64_t>* changed, vec2 origin = {});
@@ -79,11 +91,38 @@ public:
     double distance(const vec2& p, double cap) const noexcept;
     template <class F>
     void for_each_in_box(double xmin, double xmax, double ymin, double ymax, F&& f) const {
-        for (const auto* t : tiles_over(xmin, xmax, ymin, ymax)) t->for_each_in_box(xmin, xmax, ymin, ymax, f);
+        for_each_tile(xmin, xmax, ymin, ymax, [&](const channel_edges& t) { t.for_each_in_box(xmin, xmax, ymin, ymax, f); });
     }
 
 private:
-    std::vector<const channel_edges*> tiles_over(double xmin, double xmax, double ymin, double ymax) const;
+    // Calls f(tile) for every stored tile overlapping the box (no allocation: the hot path).
+    template <class F>
+    void for_each_tile(double xmin, double xmax, double ymin, double ymax, F&& f) const {
+        if (tile_ <= 0.0) {
+            for (const auto& kv : tiles_) f(kv.second);
+            return;
+        }
+        const int i0 = static_cast<int>(std::floor((xmin - origin_.x) / tile_)), i1 = static_cast<int>(std::floor((xmax - origin_.x) / tile_));
+        const int j0 = static_cast<int>(std::floor((ymin - origin_.y) / tile_)), j1 = static_cast<int>(std::floor((ymax - origin_.y) / tile_));
+        for (int i = i0; i <= i1; ++i)
+            for (int j = j0; j <= j1; ++j) {
+                const std::int64_t key = make_key(i, j);
+                if (key == last_key_ && last_) {
+                    f(*last_);
+                    continue;
+                }
+                auto it = tiles_.find(key);
+                if (it == tiles_.end()) continue;
+                last_key_ = key;
+                last_ = &it->second;
+                f(it->second);
+            }
+    }
+    static std::int64_t make_key(int i, int j) {
+        return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) | static_cast<std::uint32_t>(j));
+    }
+    mutable std::int64_t last_key_ = 0;  // one-entry lookup cache (queries come in runs on one tile)
+    mutable const channel_edges* last_ = nullptr;
     double tile_ = 0.0;
     vec2 origin_;
     std::map<std::int64_t, channel_edges> tiles_;

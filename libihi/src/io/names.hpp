@@ -45,6 +45,10 @@ inline const choice_list<absorb_region>& absorb_region_names() {
                                               {"whole_waterline", absorb_region::whole_waterline}};
     return v;
 }
+inline const choice_list<channel_boolean>& channel_boolean_names() {
+    static const choice_list<channel_boolean> v{{"fast_double", channel_boolean::fast_double}, {"exact", channel_boolean::exact}};
+    return v;
+}
 
 template <class E>
 const char* name_of(const choice_list<E>& list, E e) {

@@ -397,7 +397,8 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                     {"contact_tolerance", o.contact_tolerance},
                     {"channel_simplify", o.channel_simplify},
                     {"channel_tile", o.channel_tile},
-                    {"channel_absorb", io::name_of(io::absorb_region_names(), o.channel_absorb)}};
+                    {"channel_absorb", io::name_of(io::absorb_region_names(), o.channel_absorb)},
+                    {"channel_union", io::name_of(io::channel_boolean_names(), o.channel_union)}};
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [k, v] : s.manoeuvre->parameters()) params[k] = v;
     j["scenario"]["manoeuvre_parameters"] = params;
