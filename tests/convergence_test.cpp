@@ -10,6 +10,17 @@ using namespace ihi;
 
 namespace {
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+// A straight run, a turn with drift and pure sway (the sides sweep sideways): short versions.
+std::vector<scenario> three_paths() {
+    std::vector<scenario> cases;
+    cases.push_back(test::straight_scenario(0.3, 20.0, 10.0));
+    cases.push_back(test::straight_scenario(0.6, 16.0, 8.0));
+    cases.back().manoeuvre = make_constant_radius(0.6, 10.0, units::deg_to_rad(10.0), turn_direction::port);
+    cases.push_back(test::straight_scenario(0.6, 30.0, 10.0));
+    cases.back().manoeuvre = make_pure_sway(0.6, 0.5, 20.0);
+    return cases;
+}
 }  // namespace
 
 TEST(Convergence, HalvingDtChangesMeanXByLessThanTwoPercent) {
@@ -80,13 +91,7 @@ TEST(Convergence, AbsorbingOnlyTheOutsideTilesIsExact) {
     // channel U waterline == channel U (waterline restricted to the tiles holding its parts
     // outside the channel): the two absorb rules must give the same loads to rounding, on a
     // straight run, a turn and pure sway (the sides sweep sideways).
-    std::vector<scenario> cases;
-    cases.push_back(test::straight_scenario(0.3, 20.0, 10.0));
-    cases.push_back(test::straight_scenario(0.6, 16.0, 8.0));
-    cases.back().manoeuvre = make_constant_radius(0.6, 10.0, units::deg_to_rad(10.0), turn_direction::port);
-    cases.push_back(test::straight_scenario(0.6, 30.0, 10.0));
-    cases.back().manoeuvre = make_pure_sway(0.6, 0.5, 20.0);
-    for (const scenario& a : cases) {
+    for (const scenario& a : three_paths()) {
         scenario b = a;
         b.model.options.channel_absorb = absorb_region::whole_waterline;
         const run_result ra = run_scenario(a), rb = run_scenario(b);
@@ -102,13 +107,7 @@ TEST(Convergence, DoublePrecisionUnionAgreesWithTheExactOne) {
     // against exact (CGAL Epeck for every update). Both results are rounded to doubles, so the
     // channels differ by rounding and simplification (< 1e-7 m, far below the contact tolerance
     // of 6.4e-7 m): loads agree to 1e-6 of |X| on a straight run, a turn with drift and pure sway.
-    std::vector<scenario> cases;
-    cases.push_back(test::straight_scenario(0.3, 20.0, 10.0));
-    cases.push_back(test::straight_scenario(0.6, 16.0, 8.0));
-    cases.back().manoeuvre = make_constant_radius(0.6, 10.0, units::deg_to_rad(10.0), turn_direction::port);
-    cases.push_back(test::straight_scenario(0.6, 30.0, 10.0));
-    cases.back().manoeuvre = make_pure_sway(0.6, 0.5, 20.0);
-    for (const scenario& a : cases) {
+    for (const scenario& a : three_paths()) {
         scenario b = a;
         b.model.options.channel_union = channel_boolean::exact;
         const run_result ra = run_scenario(a), rb = run_scenario(b);
