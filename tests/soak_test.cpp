@@ -46,9 +46,9 @@ TEST(Soak, MillionStepsOfATurnThroughItsOwnChannel) {
         sim.step();
         if (k % tenth == 0) {
             const auto t1 = std::chrono::steady_clock::now();
-            std::printf("soak: steps %ld..%ld: %.1f us/step, %lld channel updates so far, RSS %.1f MB\n", k - tenth + 1, k,
-                        std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(tenth),
-                        static_cast<long long>(sim.channel_updates()), rss_mb());
+            std::printf("soak: steps %ld..%ld: %.1f us/step, %lld channel updates so far, %zu channel vertices, RSS %.1f MB\n",
+                        k - tenth + 1, k, std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(tenth),
+                        static_cast<long long>(sim.channel_updates()), sim.channel_vertex_count(), rss_mb());
             std::fflush(stdout);
             t0 = t1;
         }

@@ -321,13 +321,17 @@ struct simulation::impl {
             // (penetrations are below 1.5 segment lengths: update distance plus one step).
             const double g = m->mean_segment_length();
             const double cap = 2.0 * g;
+            // Pieces outside by less than absorb_tol (< the contact tolerance) are neither contact
+            // nor absorbed: re-entering its own channel, the hull's sub-micrometre overlaps with the
+            // scalloped walls would otherwise add wall vertices lap after lap.
+            const double absorb_tol = m->options().absorb_tolerance > 0.0 ? m->options().absorb_tolerance * tol : -1.0;
             tiles_scratch.clear();
             bool deep = false;
             for (std::size_t i = 0; i < wl_earth.size() && !deep; ++i) {
                 const vec2& a = wl_earth[i];
                 const vec2& b = wl_earth[(i + 1) % wl_earth.size()];
                 pieces.clear();
-                geometry::clip_segment(edges, a, b, -1.0, cap, pieces);
+                geometry::clip_segment(edges, a, b, absorb_tol, cap, pieces);
                 for (const auto& pc : pieces) {
                     if (pc.dm >= cap || pc.d0 >= cap || pc.d1 >= cap) deep = true;
                     const double xa = a.x + pc.t0 * (b.x - a.x), ya = a.y + pc.t0 * (b.y - a.y);

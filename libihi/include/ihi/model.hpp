@@ -110,6 +110,10 @@ struct model_options {
     /// set for the whole channel (the reference implementation) [-].
     double channel_tile = 1.0;
     absorb_region channel_absorb = absorb_region::outside_box;
+    /// With outside_box: waterline pieces outside the channel by less than this fraction of the
+    /// contact tolerance do not trigger an absorption (they are not contact either); 0 = any
+    /// depth triggers one [-].
+    double absorb_tolerance = 0.5;
     channel_boolean channel_union = channel_boolean::fast_double;
 };
 
