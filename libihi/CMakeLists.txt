@@ -58,3 +58,24 @@ set_target_properties(ihi_c PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_I
                                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_options(ihi_c PRIVATE -Wl,--exclude-libs,ALL)
 ihi_enable_warnings(ihi_c)
+
+# --- Installation: headers, libihi (static), libihi_c (shared) and a CMake package config, so a
+# vendor can `find_package(ihi)` against the installed tree (tests/consumer).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+target_include_directories(ihi PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(ihi_c PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(ihi_c PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS ihi ihi_c EXPORT ihiTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ihi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/ihi/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ihi)
+install(EXPORT ihiTargets NAMESPACE ihi:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ihi)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ihiConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ihiConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ihi)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ihiConfigVersion.cmake VERSION ${PROJECT_VERSION}
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ihiConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ihiConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ihi)

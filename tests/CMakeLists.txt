@@ -55,3 +55,14 @@ add_test(NAME validation_report_in_browser
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validation/browser_test.sh $<TARGET_FILE:ihi_cli> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/validation_browser)
 set_tests_properties(validation_report_in_browser PROPERTIES LABELS validation TIMEOUT 600)
+
+# A vendor's view: build a tiny project against the installed tree (find_package) — default run —
+# and with add_subdirectory (rebuilds libihi: label consumer, run by .ci/run).
+add_test(NAME consumer_find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh find_package ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/consumer_find_package)
+set_tests_properties(consumer_find_package PROPERTIES LABELS "integration;consumer" TIMEOUT 600)
+add_test(NAME consumer_add_subdirectory
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh add_subdirectory - ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/consumer_add_subdirectory)
+set_tests_properties(consumer_add_subdirectory PROPERTIES LABELS consumer TIMEOUT 1800)

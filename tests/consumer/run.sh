@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Consumer tests: a tiny project builds against ihi (1) installed with `cmake --install` and found
+# with find_package(ihi), or (2) as add_subdirectory; both programs then run.
+# Usage: run.sh find_package BUILD_DIR SOURCE_DIR WORK_DIR | run.sh add_subdirectory - SOURCE_DIR WORK_DIR
+set -euo pipefail
+MODE=$1
+BUILD=$2
+SRC=$3
+WORK=$4
+rm -rf "$WORK"
+mkdir -p "$WORK"
+HULL="$SRC/hulls/terry_fox_model.toml"
+SCEN="$SRC/validation/terry_fox/straight_v030.toml"
+if [ "$MODE" = find_package ]; then
+    cmake --install "$BUILD" --prefix "$WORK/prefix" >"$WORK/install.log"
+    test -f "$WORK/prefix/include/ihi/ihi.hpp" && test -f "$WORK/prefix/include/ihi/c/ihi.h" && test -f "$WORK/prefix/include/ihi/version.hpp"
+    ls "$WORK"/prefix/lib*/libihi.a "$WORK"/prefix/lib*/libihi_c.so* "$WORK"/prefix/lib*/cmake/ihi/ihiConfig.cmake >/dev/null
+    cmake -S "$SRC/tests/consumer/find_package" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$WORK/prefix" >"$WORK/configure.log"
+else
+    cmake -S "$SRC/tests/consumer/add_subdirectory" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DIHI_SOURCE_DIR="$SRC" >"$WORK/configure.log"
+    # ihi as a subproject builds neither its tests nor its CLI.
+    if grep -q "ihi_unit_tests\|ihi_cli" "$WORK/build/Makefile" 2>/dev/null; then
+        echo "consumer: add_subdirectory built ihi's tests or CLI" >&2
+        exit 1
+    fi
+fi
+cmake --build "$WORK/build" -j "$(nproc)" >"$WORK/build.log" || { tail -30 "$WORK/build.log" >&2; exit 1; }
+"$WORK/build/consumer_cpp" "$HULL"
+"$WORK/build/consumer_c" "$SCEN"
+echo "consumer ($MODE): ok"
