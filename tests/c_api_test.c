@@ -79,6 +79,31 @@ int main(void) {
     CHECK(strstr(ihi_last_error_message(), "non-finite") != NULL);
     CHECK(ihi_sim_step(b, 1) == IHI_ERR_ILLEGAL_STATE);
 
+    /* save / restore: 200 steps, save, 200 more; restore, 200 -> the same loads, bit for bit */
+    {
+        ihi_sim* c = NULL;
+        ihi_sim_state* saved = NULL;
+        ihi_loads l1 = ihi_default_loads(), l2 = ihi_default_loads();
+        double t = 0.0;
+        CHECK(ihi_sim_create_prescribed(model, &c) == IHI_OK);
+        CHECK(ihi_sim_step(c, 200) == IHI_OK);
+        CHECK(ihi_sim_save_state(c, &saved) == IHI_OK);
+        CHECK(saved != NULL);
+        CHECK(ihi_sim_step(c, 200) == IHI_OK);
+        CHECK(ihi_sim_get_loads(c, &l1) == IHI_OK);
+        CHECK(ihi_sim_restore_state(c, saved) == IHI_OK);
+        CHECK(ihi_sim_time(c, &t) == IHI_OK);
+        CHECK(fabs(t - 2.0) < 1e-12);
+        CHECK(ihi_sim_step(c, 200) == IHI_OK);
+        CHECK(ihi_sim_get_loads(c, &l2) == IHI_OK);
+        CHECK(memcmp(&l1, &l2, sizeof l1) == 0);
+        CHECK(ihi_sim_restore_state(c, NULL) == IHI_ERR_INVALID_ARGUMENT);
+        CHECK(ihi_sim_restore_state(b, saved) == IHI_ERR_INVALID_INPUT); /* another motion */
+        CHECK(ihi_sim_state_destroy(saved) == IHI_OK);
+        CHECK(ihi_sim_state_destroy(NULL) == IHI_OK);
+        CHECK(ihi_sim_destroy(c) == IHI_OK);
+    }
+
     CHECK(ihi_sim_destroy(a) == IHI_OK);
     CHECK(ihi_sim_destroy(b) == IHI_OK);
     CHECK(ihi_model_destroy(model) == IHI_OK);

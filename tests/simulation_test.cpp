@@ -215,3 +215,82 @@ TEST(Simulation, OutputsAreByteIdenticalAcrossThreadCounts) {
         }
     fs::remove_all(base);
 }
+
+namespace {
+// Every step's loads, pose and channel size as raw bytes.
+std::vector<unsigned char> record(simulation& sim, int steps, const std::shared_ptr<const motion>& host = nullptr) {
+    std::vector<unsigned char> out;
+    auto put = [&](const void* p, std::size_t n) {
+        const auto* c = static_cast<const unsigned char*>(p);
+        out.insert(out.end(), c, c + n);
+    };
+    for (int k = 0; k < steps; ++k) {
+        if (host) sim.set_ship_state(host->sample(static_cast<double>(sim.step_index() + 1) * sim.get_model().dt()));
+        sim.step();
+        const force_breakdown& f = sim.forces();
+        put(&f, sizeof f);
+        put(&sim.state(), sizeof(motion_sample));
+        const double a = sim.channel_area();
+        put(&a, sizeof a);
+        const std::int64_t u = sim.channel_updates();
+        put(&u, sizeof u);
+    }
+    return out;
+}
+}  // namespace
+
+TEST(Simulation, SaveAndRestoreContinueBitIdentically) {
+    // Run 200 steps, save, run 200 more; restore, run 200 -> the same bytes. A turn at 0.6 m/s
+    // (a channel update every ~5 steps), prescribed and host-driven, and a restore into a second
+    // simulation of the same model and motion.
+    scenario s = test::straight_scenario(0.6, 20.0, 5.0);
+    s.manoeuvre = make_constant_radius(0.6, 10.0, units::deg_to_rad(10.0), turn_direction::starboard);
+    auto m = make_model(s.model);
+    for (bool host_driven : {false, true}) {
+        simulation sim = host_driven ? simulation(m, s.manoeuvre->sample(0.0)) : simulation(m, s.manoeuvre);
+        const auto host = host_driven ? s.manoeuvre : nullptr;
+        record(sim, 200, host);
+        const simulation_state saved = sim.save_state();
+        EXPECT_EQ(saved.step_index(), 200);
+        const auto first = record(sim, 200, host);
+        sim.restore_state(saved);
+        EXPECT_EQ(sim.step_index(), 200);
+        const auto again = record(sim, 200, host);
+        ASSERT_EQ(first.size(), again.size());
+        EXPECT_TRUE(first == again) << "host_driven = " << host_driven;
+        // The saved state is not changed by running on: restore it a second time.
+        sim.restore_state(saved);
+        EXPECT_TRUE(record(sim, 200, host) == first);
+        if (!host_driven) {
+            simulation other(m, s.manoeuvre);
+            other.restore_state(saved);
+            EXPECT_TRUE(record(other, 200) == first);
+        }
+    }
+    // A state of another model is refused; so is an empty one.
+    simulation other_model(make_model(s.model), s.manoeuvre);
+    simulation sim(m, s.manoeuvre);
+    sim.step();
+    EXPECT_THROW(other_model.restore_state(sim.save_state()), error);
+    EXPECT_THROW(sim.restore_state(simulation_state{}), error);
+}
+
+TEST(Simulation, SimulationsInSeveralThreadsDoNotInterfere) {
+    // Four simulations (two sharing one model) stepped concurrently on four threads give the
+    // same bytes as the same four stepped one after the other.
+    scenario s = test::straight_scenario(0.6, 20.0, 5.0);
+    auto m = make_model(s.model);
+    std::vector<std::shared_ptr<const motion>> motions{
+        make_constant_radius(0.6, 10.0, 0.0, turn_direction::port), make_straight(0.3), make_pure_sway(0.6, 0.5, 10.0),
+        make_constant_radius(0.3, 20.0, units::deg_to_rad(5.0), turn_direction::starboard)};
+    auto run_one = [&](std::size_t i) {
+        simulation sim(i < 2 ? m : make_model(s.model), motions[i]);
+        return record(sim, 400);
+    };
+    std::vector<std::vector<unsigned char>> serial, parallel(motions.size());
+    for (std::size_t i = 0; i < motions.size(); ++i) serial.push_back(run_one(i));
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < motions.size(); ++i) threads.emplace_back([&, i] { parallel[i] = run_one(i); });
+    for (auto& t : threads) t.join();
+    for (std::size_t i = 0; i < motions.size(); ++i) EXPECT_TRUE(serial[i] == parallel[i]) << i;
+}

@@ -17,6 +17,10 @@ struct ihi_sim {
     std::unique_ptr<ihi::simulation> sim;
 };
 
+struct ihi_sim_state {
+    ihi::simulation_state state;
+};
+
 namespace {
 
 constexpr std::uint32_t cookie = 0x1b1c0de5u;
@@ -221,3 +225,29 @@ ihi_status ihi_sim_time(const ihi_sim* sim, double* t) {
 }
 
 }  // extern "C"
+
+ihi_status ihi_sim_save_state(const ihi_sim* sim, ihi_sim_state** out) {
+    return guard(__func__, [&]() -> ihi_status {
+        IHI_CHECK_ARG(sim && out, "null argument");
+        *out = nullptr;
+        auto st = std::make_unique<ihi_sim_state>();
+        st->state = sim->sim->save_state();
+        *out = st.release();
+        return ok();
+    });
+}
+
+ihi_status ihi_sim_restore_state(ihi_sim* sim, const ihi_sim_state* state) {
+    return guard(__func__, [&]() -> ihi_status {
+        IHI_CHECK_ARG(sim && state, "null argument");
+        sim->sim->restore_state(state->state);
+        return ok();
+    });
+}
+
+ihi_status ihi_sim_state_destroy(ihi_sim_state* state) {
+    return guard(__func__, [&]() -> ihi_status {
+        delete state;
+        return ok();
+    });
+}

@@ -400,6 +400,28 @@ simulation::simulation(std::shared_ptr<const model> m, motion_sample initial) {
     impl_ = std::make_unique<impl>(std::move(m), nullptr, initial);
 }
 
+struct simulation_state::data {
+    simulation::impl state;
+};
+
+simulation_state::simulation_state() = default;
+std::int64_t simulation_state::step_index() const noexcept { return d_ ? d_->state.k : 0; }
+bool simulation_state::empty() const noexcept { return !d_; }
+
+simulation_state simulation::save_state() const {
+    simulation_state s;
+    s.d_ = std::make_shared<const simulation_state::data>(simulation_state::data{*impl_});
+    return s;
+}
+
+void simulation::restore_state(const simulation_state& s) {
+    if (!s.d_) throw error(errc::invalid_input, "restore_state(): empty state");
+    const impl& src = s.d_->state;
+    if (src.m != impl_->m || src.mo != impl_->mo)
+        throw error(errc::invalid_input, "restore_state(): the state belongs to a simulation of another model or motion");
+    impl_ = std::make_unique<impl>(src);
+}
+
 simulation::~simulation() = default;
 simulation::simulation(simulation&&) noexcept = default;
 simulation& simulation::operator=(simulation&&) noexcept = default;

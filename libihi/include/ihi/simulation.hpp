@@ -23,6 +23,21 @@ struct contact_summary {
     int n[2][2][4] = {};
 };
 
+/// A complete copy of a simulation's state: channel, pose and velocities, step index, pending
+/// host state, last loads. Immutable; cheap to copy (shared). Restoring it continues the run
+/// bit-identically (same model, same motion).
+class simulation_state {
+public:
+    simulation_state();
+    std::int64_t step_index() const noexcept;  ///< 0 for an empty state
+    bool empty() const noexcept;
+
+private:
+    friend class simulation;
+    struct data;
+    std::shared_ptr<const data> d_;
+};
+
 /// One run: pose, velocities, channel, step index and the last loads. Not thread-safe itself;
 /// many simulations may share one model across threads.
 class simulation {
@@ -58,7 +73,14 @@ public:
     std::size_t channel_vertex_count() const noexcept;
     const model& get_model() const noexcept;
 
+    /// Snapshot of the whole state (a deep copy of the channel: costs about one channel update).
+    simulation_state save_state() const;
+    /// Continues from a snapshot of this simulation or of one built on the same model and motion
+    /// objects; throws ihi::error{errc::invalid_input} otherwise (or for an empty state).
+    void restore_state(const simulation_state& state);
+
 private:
+    friend class simulation_state;
     struct impl;
     std::unique_ptr<impl> impl_;
 };

@@ -37,6 +37,7 @@ typedef enum ihi_status {
 
 typedef struct ihi_model ihi_model; /* validated, immutable; may be shared by simulations */
 typedef struct ihi_sim ihi_sim;     /* one run; not thread-safe itself */
+typedef struct ihi_sim_state ihi_sim_state; /* a saved simulation state (immutable) */
 
 /* Pose of the centre of mass (earth frame) and body velocities. */
 typedef struct ihi_ship_state {
@@ -84,6 +85,13 @@ IHI_C_API ihi_status ihi_sim_set_ship_state(ihi_sim* sim, const ihi_ship_state* 
 IHI_C_API ihi_status ihi_sim_get_ship_state(const ihi_sim* sim, ihi_ship_state* state);
 IHI_C_API ihi_status ihi_sim_get_loads(const ihi_sim* sim, ihi_loads* loads);
 IHI_C_API ihi_status ihi_sim_time(const ihi_sim* sim, double* t);
+
+/* Save / restore the whole state (channel, pose, step index, loads): continuing from a restored
+ * state is bit-identical. A state restores into the simulation it came from or into another one
+ * created from the same ihi_model. Destroy states with ihi_sim_state_destroy. */
+IHI_C_API ihi_status ihi_sim_save_state(const ihi_sim* sim, ihi_sim_state** out);
+IHI_C_API ihi_status ihi_sim_restore_state(ihi_sim* sim, const ihi_sim_state* state);
+IHI_C_API ihi_status ihi_sim_state_destroy(ihi_sim_state* state);
 
 #ifdef __cplusplus
 }
