@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -33,6 +34,38 @@ ihi::progress_fn make_progress(bool quiet) {
         std::fflush(stderr);
     };
 }
+
+class realtime_pacer {
+public:
+    explicit realtime_pacer(double dt) : dt_(dt) {}
+    ihi::step_fn hook() {
+        return [this](std::int64_t k, double t) {
+            if (k == 1) start_ = std::chrono::steady_clock::now() - std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(dt_));
+            const auto due = start_ + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(t));
+            const auto now = clock::now();
+            const double late = std::chrono::duration<double>(now - due).count();
+            if (late > dt_) {
+                ++overruns_;
+                worst_ = std::max(worst_, late);
+                if (overruns_ <= 10) fmt::print(stderr, "ihi: --realtime: step {} (t = {:g} s) overran its slot by {:.1f} ms\n", k, t, 1e3 * (late - dt_));
+            } else if (now < due) {
+                std::this_thread::sleep_until(due);
+            }
+            ++steps_;
+        };
+    }
+    void report() const {
+        fmt::print("realtime   {} steps paced at dt = {:g} s: {} overran their slot{}\n", steps_, dt_, overruns_,
+                   overruns_ > 0 ? fmt::format(" (worst {:.1f} ms late)", 1e3 * (worst_ - dt_)) : "");
+    }
+
+private:
+    using clock = std::chrono::steady_clock;
+    double dt_;
+    clock::time_point start_{};
+    std::int64_t steps_ = 0, overruns_ = 0;
+    double worst_ = 0.0;
+};
 
 void print_result(const ihi::scenario& s, const ihi::run_result& r) {
     fmt::print("scenario   {}  ({} at {:.3g} m/s, {:g} s, dt {:g} s)\n", s.name, s.manoeuvre->type(), s.manoeuvre->nominal_speed(),
@@ -73,6 +106,8 @@ int main(int argc, char** argv) {
     run->add_option("scenario", scenario_path, "scenario file (TOML)")->required();
     run->add_option("-o,--output", out_dir, "output directory (written complete or not at all)")->required();
     run->add_flag("-q,--quiet", quiet, "no progress line and no table");
+    bool realtime = false;
+    run->add_flag("--realtime", realtime, "pace the run against the wall clock (one simulated second per second); report steps that overrun");
 
     auto* hull = app.add_subcommand("hull", "hull files: generate, check");
     hull->require_subcommand(1);
@@ -110,7 +145,12 @@ int main(int argc, char** argv) {
             const ihi::scenario s = ihi::load_scenario(scenario_path);
             std::signal(SIGINT, on_signal);
             std::signal(SIGTERM, on_signal);
-            const ihi::run_result r = ihi::run_scenario_to_directory(s, out_dir, make_progress(quiet), &g_stop);
+            // --realtime: step k is due at start + k dt; a step that finishes after the next one
+            // was due has overrun its slot.
+            realtime_pacer pacer(s.model.dt);
+            const ihi::run_result r = ihi::run_scenario_to_directory(s, out_dir, realtime ? ihi::progress_fn{} : make_progress(quiet), &g_stop,
+                                                                     realtime ? pacer.hook() : ihi::step_fn{});
+            if (realtime) pacer.report();
             if (!quiet) {
                 print_result(s, r);
                 fmt::print("output     {}\n", out_dir);

@@ -151,6 +151,12 @@ int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
     std::vector<std::string> all_ids;
     for (const auto& f : files) all_ids.push_back(f.stem().string());
     if (all_ids.empty()) throw ihi::error(ihi::errc::invalid_input, "--matrix: no scenario files (*.toml) in '" + o.matrix + "'");
+    {  // Never replace anything but an earlier `ihi validate` output.
+        const fs::path out0 = fs::absolute(o.out);
+        if (fs::exists(fs::symlink_status(out0)) &&
+            (!fs::is_directory(out0) || (!fs::is_empty(out0) && !fs::exists(out0 / "results.json"))))
+            throw ihi::error(ihi::errc::io_error, out0.string() + ": exists and is not an ihi validate output (no results.json; refusing to replace it)");
+    }
     const std::vector<std::string> globs = split(o.cases, ',');
     std::vector<job> jobs;
     std::map<std::string, ihi::scenario> base;  // every case, loaded (checks start from them)

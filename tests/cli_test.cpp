@@ -1,6 +1,7 @@
 // The ihi executable: exit codes, one-line errors, nothing left behind on failure.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -200,6 +201,35 @@ TEST(CliValidate, BadMeasuredFileFailsBeforeRunningAndWritesNothing) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("--cases: 'nothing_*' selects no case"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
+    // A directory that is not an earlier report is never replaced.
+    const fs::path keep = dir / "mine";
+    fs::create_directories(keep);
+    std::ofstream(keep / "notes.txt") << "precious\n";
+    r = run("validate --matrix " + matrix + " --cases straight_v030 --quick --no-checks -o " + keep.string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("is not an ihi validate output"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(keep / "notes.txt"));
+    fs::remove_all(keep);
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path(), meas);
+    fs::remove_all(dir);
+}
+
+TEST(Cli, RealtimePacesTheRunAgainstTheWallClock) {
+    // 1.5 s of simulated time at dt = 0.01 s: paced, the run cannot finish in less than 1.5 s of
+    // wall time (a lower bound: it holds on any machine); every step is reported as paced.
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_realtime";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path scen = dir / "s.toml";
+    std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
+                        << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 1.5\n[simulation]\ndt = 0.01\n"
+                        << "[output]\nsteady_from = 0.5\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    const result r = run("run --realtime " + scen.string() + " -o " + (dir / "out").string());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_GE(wall, 1.49);
+    EXPECT_NE(r.output.find("realtime   150 steps paced at dt = 0.01 s: "), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
     fs::remove_all(dir);
 }

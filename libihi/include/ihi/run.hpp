@@ -39,6 +39,9 @@ struct run_result {
 
 /// Progress callback: fraction done in [0, 1].
 using progress_fn = std::function<void(double)>;
+/// Called after every step with the step index and the simulated time [s] (e.g. to pace a run
+/// against the wall clock).
+using step_fn = std::function<void(std::int64_t, double)>;
 
 /// Runs the scenario in memory (no files). `progress` may be empty.
 run_result run_scenario(const scenario& s, const progress_fn& progress = {});
@@ -49,8 +52,10 @@ run_result run_scenario(const scenario& s, const progress_fn& progress = {});
 /// only then. Throws ihi::error{errc::io_error} if the directory cannot be written.
 /// `cancel` (may be null) is polled every step: when it becomes true the run stops with
 /// ihi::error{errc::interrupted} and nothing is written (an earlier run directory is kept).
+/// `on_step` (may be empty) is called after every step.
 run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir,
-                                     const progress_fn& progress = {}, const std::atomic<bool>* cancel = nullptr);
+                                     const progress_fn& progress = {}, const std::atomic<bool>* cancel = nullptr,
+                                     const step_fn& on_step = {});
 
 /// Runs many scenarios in parallel, one simulation per thread (no shared mutable state: each
 /// run builds its own model and simulation). `threads` <= 0 uses every hardware thread.

@@ -70,7 +70,8 @@ struct run_state {
     std::vector<width_sample> widths;  // channel width along the track
 };
 
-run_state execute(const scenario& s, const progress_fn& progress, const std::atomic<bool>* cancel = nullptr) {
+run_state execute(const scenario& s, const progress_fn& progress, const std::atomic<bool>* cancel = nullptr,
+                  const step_fn& on_step = {}) {
     validate_scenario(s);
     auto m = make_model(s.model);
     simulation sim(m, s.manoeuvre);
@@ -109,6 +110,7 @@ run_state execute(const scenario& s, const progress_fn& progress, const std::ato
             }
         }
         if (snap_every > 0 && k % snap_every == 0) rec.snapshots.push_back({static_cast<double>(k) * dt, sim.channel()});
+        if (on_step) on_step(k, static_cast<double>(k) * dt);
         if (progress) {
             const std::int64_t pct = k * 100 / n_steps;
             if (pct != last_progress) {
@@ -483,7 +485,7 @@ std::vector<run_result> run_sweep(const std::vector<scenario>& scenarios, int th
 }
 
 run_result run_scenario_to_directory(const scenario& s, const std::string& out_dir, const progress_fn& progress,
-                                     const std::atomic<bool>* cancel) {
+                                     const std::atomic<bool>* cancel, const step_fn& on_step) {
     const fs::path target = fs::absolute(fs::path(out_dir)).lexically_normal();
     const fs::path parent = target.parent_path();
     std::error_code ec;
@@ -499,7 +501,7 @@ run_result run_scenario_to_directory(const scenario& s, const std::string& out_d
         throw error(errc::io_error, parent.string() + ": cannot create the output's parent directory");
     // Run first (bad input fails before anything is written), then write into a temporary
     // sibling and rename it into place when complete.
-    const run_state st = execute(s, progress, cancel);
+    const run_state st = execute(s, progress, cancel, on_step);
     const auto& m = st.run_model;
     const fs::path tmp = parent / fmt::format(".{}.incomplete-{}", target.filename().string(), ::getpid());
     fs::remove_all(tmp, ec);
