@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -82,6 +83,7 @@ struct simulation::impl {
     double midship = 0.0;  // x of mid-length of the waterline [m]
     bool convex = false;   // the waterline is convex (cheaper channel updates)
     std::vector<geometry::contact_piece> pieces;
+    std::vector<double> vertex_pen;  // per step: penetration at each waterline vertex (NaN = not computed)
 
     impl(std::shared_ptr<const model> model_, std::shared_ptr<const motion> motion_, motion_sample initial)
         : m(std::move(model_)), mo(std::move(motion_)), ice(forces::make_ice_constants(m->ice())),
@@ -178,6 +180,7 @@ struct simulation::impl {
         double flux[2] = {0.0, 0.0};  // broken-ice area flux per side [m^2/s]: port, starboard
         const double cap = 1.0 * m->mean_segment_length();  // penetrations are recorded up to one segment
         const auto& segs = m->segments();
+        vertex_pen.assign(segs.size(), std::numeric_limits<double>::quiet_NaN());
         for (std::size_t i = 0; i < segs.size(); ++i) {
             const hull_segment& sg = segs[i];
             segment_load& out = loads[i];
@@ -188,7 +191,7 @@ struct simulation::impl {
             if (vn1 <= 0.0 && vn2 <= 0.0) continue;  // moving away from (or along) the ice
             pieces.clear();
             const std::size_t j = (i + 1) % segs.size();
-            geometry::clip_segment(edges, wl_earth[i], wl_earth[j], tol, cap, pieces);
+            geometry::clip_segment(edges, wl_earth[i], wl_earth[j], tol, cap, pieces, &vertex_pen[i], &vertex_pen[j]);
             double fn_sum = 0.0, fn_cl_sum = 0.0, area_h = 0.0, vn_len = 0.0;
             vec2 buoy_sum{0.0, 0.0};
             failure_mode mode = failure_mode::none;

@@ -44,11 +44,13 @@ double in_plane_factor(const ice_constants& ice, double xi, double e) noexcept {
     const double a = 6.0 / (ice.beta * h * h);
     const double b = 6.0 * xi * e / (h * h);
     const double c = xi / h;
-    auto g = [&](double u) {
-        return a * std::exp(-u) * std::sin(u) - b * std::exp(-u) * (std::cos(u) + std::sin(u)) - c;
-    };
+    // g at u* with sin u* = a / r, cos u* = (a - 2b) / r (r = |(a - 2b, a)|), and at the ends
+    // u = 0 (g = -b - c) and u = pi (g = b e^-pi - c): one exp and one atan2 per call.
+    const double r = std::hypot(a - 2.0 * b, a);
     const double u_star = std::atan2(a, a - 2.0 * b);
-    const double g_max = std::max({g(u_star), g(0.0), g(units::pi)});
+    const double s_star = a / r, c_star = (a - 2.0 * b) / r;
+    const double g_star = std::exp(-u_star) * (a * s_star - b * (c_star + s_star)) - c;
+    const double g_max = std::max({g_star, -b - c, b * std::exp(-units::pi) - c});
     if (g_max <= 0.0) return std::numeric_limits<double>::infinity();
     const double Vf = ice.sigma_f / g_max;
     return Vf / ice.Vb;

@@ -235,11 +235,12 @@ struct channel_tracker::impl {
     }
 
     // The fast path's result, finished like round_set(): simplified, checked, slivers dropped.
-    // Simplification is checked once on the whole set (Boost.Geometry validity, in double); if
-    // it broke validity the unsimplified (valid) union is kept.
+    // The fast union's result is checked once, after simplification, on the whole set
+    // (Boost.Geometry validity, in double); if that fails the unsimplified union is checked and
+    // kept if valid; otherwise the caller falls back to the exact union.
     bool finish_set(const std::vector<polygon_with_holes>& u, const box& b, std::vector<polygon_with_holes>& next) const {
         if (finish_set_unchecked(u, b, next, true) && is_valid_set(next)) return true;
-        return finish_set_unchecked(u, b, next, false);
+        return finish_set_unchecked(u, b, next, false) && is_valid_set(next);
     }
 
     bool finish_set_unchecked(const std::vector<polygon_with_holes>& u, const box& b, std::vector<polygon_with_holes>& next,

@@ -106,7 +106,7 @@ double channel_edges::distance(const vec2& p, double cap) const noexcept {
 
 template <class Index>
 void clip_segment(const Index& channel, const vec2& a, const vec2& b, double tol, double cap,
-                  std::vector<contact_piece>& out) {
+                  std::vector<contact_piece>& out, double* da, double* db) {
     const double xmin = std::min(a.x, b.x), xmax = std::max(a.x, b.x);
     const double ymin = std::min(a.y, b.y), ymax = std::max(a.y, b.y);
     const double dx = b.x - a.x, dy = b.y - a.y;
@@ -139,8 +139,18 @@ void clip_segment(const Index& channel, const vec2& a, const vec2& b, double tol
 
     // Walk the pieces between consecutive crossings.
     auto at = [&](double t) { return vec2{a.x + t * dx, a.y + t * dy}; };
+    // The end points' distances are shared with the neighbouring segments (cached by the caller
+    // when da / db are given: NaN = not yet known).
+    auto end_distance = [&](double* cache, const vec2& p) {
+        if (!cache) return channel.distance(p, cap);
+        if (std::isnan(*cache)) *cache = channel.distance(p, cap);
+        return *cache;
+    };
     auto penetration = [&](double t, bool is_crossing) {
-        return is_crossing ? 0.0 : channel.distance(at(t), cap);
+        if (is_crossing) return 0.0;
+        if (t == 0.0) return end_distance(da, a);
+        if (t == 1.0) return end_distance(db, b);
+        return channel.distance(at(t), cap);
     };
     double t_prev = 0.0;
     for (int k = 0; k <= nt; ++k) {
@@ -161,9 +171,9 @@ void clip_segment(const Index& channel, const vec2& a, const vec2& b, double tol
 }
 
 template void clip_segment<channel_edges>(const channel_edges&, const vec2&, const vec2&, double, double,
-                                         std::vector<contact_piece>&);
+                                         std::vector<contact_piece>&, double*, double*);
 template void clip_segment<channel_index>(const channel_index&, const vec2&, const vec2&, double, double,
-                                          std::vector<contact_piece>&);
+                                          std::vector<contact_piece>&, double*, double*);
 
 void channel_index::update(const std::map<std::int64_t, std::vector<polygon_with_holes>>& tiles, double tile_size,
                            const std::vector<std::int64_t>* changed, vec2 origin) {

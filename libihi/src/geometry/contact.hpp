@@ -138,9 +138,11 @@ struct contact_piece {
 /// Splits segment [a, b] at its crossings with the channel boundary and returns the pieces that
 /// lie outside the channel by more than `tol` [m] (at their midpoint). Penetrations are capped at
 /// `cap` [m]. Appends to `out`.
+/// `da`, `db` (optional): caches of the end points' penetrations, NaN when not yet known
+/// (neighbouring segments share an end point).
 template <class Index>
 void clip_segment(const Index& channel, const vec2& a, const vec2& b, double tol, double cap,
-                  std::vector<contact_piece>& out);
+                  std::vector<contact_piece>& out, double* da = nullptr, double* db = nullptr);
 
 }  // namespace ihi::geometry
 

@@ -59,7 +59,7 @@ bool fast_union(const std::vector<polygon_with_holes>& tile, const ring& piece, 
         } else {
             bg::union_(a, b, u);
         }
-        if (u.empty() || !bg::is_valid(u)) return false;
+        if (u.empty()) return false;  // validity is checked by the caller, after simplification
         auto snap_to_box = [&](double& c, double lo, double hi) {
             if (std::abs(c - lo) <= snap) c = lo;
             if (std::abs(c - hi) <= snap) c = hi;

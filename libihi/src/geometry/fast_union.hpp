@@ -10,7 +10,8 @@ namespace ihi::geometry {
 /// out <- tile U piece, where `tile` is the channel inside one tile (outer rings CCW, holes CW)
 /// and `piece` a convex CCW polygon inside the same tile box [x0, x1] x [y0, y1]. Vertices within
 /// `snap` of a box side are put exactly on it (neighbouring tiles share those points). Returns
-/// false (out unspecified) if the union fails or its result is not a valid polygon set.
+/// false (out unspecified) if the union fails. The result is NOT yet checked: the caller must
+/// accept it only after is_valid_set().
 bool fast_union(const std::vector<polygon_with_holes>& tile, const ring& piece, double x0, double x1, double y0, double y1,
                 double snap, std::vector<polygon_with_holes>& out);
 
