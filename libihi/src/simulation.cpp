@@ -69,7 +69,11 @@ struct simulation::impl {
     std::int64_t k = 0;
     std::int64_t updates = 0;
     std::int64_t skipped_updates = 0;
-    std::vector<geometry::tile_key> tiles_scratch;  // updates with the waterline inside the channel
+    std::vector<geometry::tile_key> tiles_scratch;
+    bool update_due = false;          // this step ends with a channel update
+    bool collecting_outside = false;  // ... and compute_loads() collects the outside tiles
+    bool outside_deep = false;        // a piece reached the distance cap: absorb the whole waterline
+    std::vector<char> clipped;        // segments clipped by compute_loads() this step  // updates with the waterline inside the channel
     bool poisoned = false;
     force_breakdown f;
     std::vector<segment_load> loads;
@@ -191,12 +195,18 @@ struct simulation::impl {
             if (vn1 <= 0.0 && vn2 <= 0.0) continue;  // moving away from (or along) the ice
             pieces.clear();
             const std::size_t j = (i + 1) % segs.size();
-            geometry::clip_segment(edges, wl_earth[i], wl_earth[j], tol, cap, pieces, &vertex_pen[i], &vertex_pen[j]);
+            geometry::clip_segment(edges, wl_earth[i], wl_earth[j], collecting_outside ? std::min(tol, absorb_tol()) : tol, cap, pieces,
+                                   &vertex_pen[i], &vertex_pen[j]);
+            if (collecting_outside) {
+                clipped[i] = 1;
+                note_outside(wl_earth[i], wl_earth[j], cap);
+            }
             double fn_sum = 0.0, fn_cl_sum = 0.0, area_h = 0.0, vn_len = 0.0;
             vec2 buoy_sum{0.0, 0.0};
             failure_mode mode = failure_mode::none;
             double mode_len = 0.0;
             for (const auto& pc : pieces) {
+                if (pc.dm <= tol) continue;  // outside, but within the contact tolerance
                 const double ell = (pc.t1 - pc.t0) * sg.length;
                 auto body_at = [&](double t) { return vec2{sg.p1.x + t * (sg.p2.x - sg.p1.x), sg.p1.y + t * (sg.p2.y - sg.p1.y)}; };
                 auto kin_at = [&](double t) {
@@ -308,43 +318,55 @@ struct simulation::impl {
     }
 
     // Stage 7: channel update once the hull has moved far enough.
-    void update_channel() {
+    // Pieces outside by less than this (< the contact tolerance) are neither contact nor absorbed:
+    // re-entering its own channel, the hull's sub-micrometre overlaps with the scalloped walls
+    // would otherwise add wall vertices lap after lap. -1: any depth.
+    double absorb_tol() const { return m->options().absorb_tolerance > 0.0 ? m->options().absorb_tolerance * tol : -1.0; }
+
+    // Whether this step ends with a channel update (the hull has moved far enough).
+    bool update_is_due() const {
         double moved = 0.0;
         for (std::size_t i = 0; i < wl_earth.size(); ++i)
             moved = std::max(moved, std::hypot(wl_earth[i].x - wl_at_update[i].x, wl_earth[i].y - wl_at_update[i].y));
-        if (moved < update_distance || moved == 0.0) return;
+        return moved >= update_distance && moved > 0.0;
+    }
+
+    // With outside_box: the tiles around the waterline pieces of segment a-b that lie outside the
+    // channel. Each piece's box is grown by two segment lengths, which contains the region
+    // between the piece and the channel edge it has pushed past (penetrations stay below 1.5
+    // segment lengths: update distance plus one step); a piece as deep as `deep_cap` (the
+    // distance cap) makes the update absorb the whole waterline instead.
+    void note_outside(const vec2& a, const vec2& b, double deep_cap) {
+        const double margin = 2.0 * m->mean_segment_length();
+        for (const auto& pc : pieces) {
+            if (pc.dm >= deep_cap || pc.d0 >= deep_cap || pc.d1 >= deep_cap) outside_deep = true;
+            const double xa = a.x + pc.t0 * (b.x - a.x), ya = a.y + pc.t0 * (b.y - a.y);
+            const double xb = a.x + pc.t1 * (b.x - a.x), yb = a.y + pc.t1 * (b.y - a.y);
+            const auto ks = channel.tiles_over(std::min(xa, xb) - margin, std::max(xa, xb) + margin, std::min(ya, yb) - margin,
+                                               std::max(ya, yb) + margin);
+            tiles_scratch.insert(tiles_scratch.end(), ks.begin(), ks.end());
+        }
+    }
+
+    // Stage 7: channel update once the hull has moved far enough. channel U waterline ==
+    // channel U waterline restricted to the tiles that hold a part of the waterline outside the
+    // channel (outside_box); compute_loads() has already collected those tiles for the segments
+    // it clipped (collecting_outside), the others are clipped here.
+    void update_channel() {
+        if (!update_due) return;
         ++updates;
         wl_at_update = wl_earth;
-        if (m->options().channel_absorb == absorb_region::outside_box && convex) {
-            // channel U waterline == channel U waterline restricted to the tiles that hold a part
-            // of the waterline outside the channel. Those parts are found from the waterline
-            // pieces outside the channel (at any depth, so nothing below the contact tolerance is
-            // left to accumulate); each piece's box is grown by two segment lengths, which
-            // contains the region between the piece and the channel edge it has pushed past
-            // (penetrations are below 1.5 segment lengths: update distance plus one step).
-            const double g = m->mean_segment_length();
-            const double cap = 2.0 * g;
-            // Pieces outside by less than absorb_tol (< the contact tolerance) are neither contact
-            // nor absorbed: re-entering its own channel, the hull's sub-micrometre overlaps with the
-            // scalloped walls would otherwise add wall vertices lap after lap.
-            const double absorb_tol = m->options().absorb_tolerance > 0.0 ? m->options().absorb_tolerance * tol : -1.0;
-            tiles_scratch.clear();
-            bool deep = false;
-            for (std::size_t i = 0; i < wl_earth.size() && !deep; ++i) {
+        if (collecting_outside) {
+            const double cap = m->mean_segment_length();
+            for (std::size_t i = 0; i < wl_earth.size() && !outside_deep; ++i) {
+                if (clipped[i]) continue;
                 const vec2& a = wl_earth[i];
                 const vec2& b = wl_earth[(i + 1) % wl_earth.size()];
                 pieces.clear();
-                geometry::clip_segment(edges, a, b, absorb_tol, cap, pieces);
-                for (const auto& pc : pieces) {
-                    if (pc.dm >= cap || pc.d0 >= cap || pc.d1 >= cap) deep = true;
-                    const double xa = a.x + pc.t0 * (b.x - a.x), ya = a.y + pc.t0 * (b.y - a.y);
-                    const double xb = a.x + pc.t1 * (b.x - a.x), yb = a.y + pc.t1 * (b.y - a.y);
-                    const auto ks = channel.tiles_over(std::min(xa, xb) - cap, std::max(xa, xb) + cap, std::min(ya, yb) - cap,
-                                                       std::max(ya, yb) + cap);
-                    tiles_scratch.insert(tiles_scratch.end(), ks.begin(), ks.end());
-                }
+                geometry::clip_segment(edges, a, b, absorb_tol(), cap, pieces);
+                note_outside(a, b, cap);
             }
-            if (deep) {
+            if (outside_deep) {
                 channel.absorb(inflated_waterline(), convex);
             } else {
                 if (tiles_scratch.empty()) {  // the waterline lies in the channel: nothing to absorb
@@ -371,6 +393,13 @@ struct simulation::impl {
         // 2. kinematics: new pose, waterline in the earth frame
         state = s;
         place_waterline();
+        update_due = update_is_due();
+        collecting_outside = update_due && convex && m->options().channel_absorb == absorb_region::outside_box;
+        if (collecting_outside) {
+            tiles_scratch.clear();
+            outside_deep = false;
+            clipped.assign(wl_earth.size(), 0);
+        }
         // 3-5. contact against the channel of the previous step, force modules, sum
         try {
             compute_loads();
