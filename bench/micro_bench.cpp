@@ -94,14 +94,15 @@ static void BM_BuoyancyPanel(benchmark::State& st) {
 BENCHMARK(BM_BuoyancyPanel);
 
 static void BM_ChannelUpdate(benchmark::State& st) {
-    // One absorption of the waterline into a straight channel (tiles of one ship length).
+    // One absorption of the waterline into a straight channel (tiles of one ship length);
+    // argument 0: exact CGAL union, 1: the double-precision union (the default path).
     auto m = terry_fox();
     simulation s = warmed(m, make_straight(0.3));
     const auto base = s.channel();
     std::vector<ring> rings;
     for (const auto& p : base) rings.push_back(p.outer);
     const double L = m->def().hull.length;
-    geometry::channel_tracker tr(rings, L, 1e-7, 1e-6, {-0.5 * L, -0.5 * L});
+    geometry::channel_tracker tr(rings, L, 1e-7, 1e-6, {-0.5 * L, -0.5 * L}, st.range(0) == 1);
     const pose q = s.state().pose;
     double dx = 0.0;
     for (auto _ : st) {
@@ -111,4 +112,4 @@ static void BM_ChannelUpdate(benchmark::State& st) {
         dx += 0.032;
     }
 }
-BENCHMARK(BM_ChannelUpdate);
+BENCHMARK(BM_ChannelUpdate)->Arg(0)->Arg(1);

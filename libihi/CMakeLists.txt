@@ -38,7 +38,7 @@ add_library(ihi STATIC
   src/io/measured.cpp
 )
 # Boost.Geometry's inlined code trips GCC's maybe-uninitialized analysis (false positives).
-set_source_files_properties(src/geometry/fast_union.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+set_source_files_properties(src/geometry/fast_union.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 add_library(ihi::ihi ALIAS ihi)
 target_include_directories(ihi
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

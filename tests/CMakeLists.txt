@@ -62,6 +62,11 @@ add_test(NAME consumer_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh find_package ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/consumer_find_package)
 set_tests_properties(consumer_find_package PROPERTIES LABELS "integration;consumer" TIMEOUT 600)
+if(IHI_SANITIZE)
+  # The installed libihi is instrumented: the consumer must be built with the same sanitizers.
+  set_tests_properties(consumer_find_package PROPERTIES ENVIRONMENT
+                       "IHI_CONSUMER_FLAGS=-fsanitize=address,undefined -fno-sanitize=vptr")
+endif()
 add_test(NAME consumer_add_subdirectory
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh add_subdirectory - ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/consumer_add_subdirectory)

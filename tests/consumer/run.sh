@@ -10,14 +10,19 @@ WORK=$4
 rm -rf "$WORK"
 mkdir -p "$WORK"
 HULL="$SRC/hulls/terry_fox_model.toml"
+# Extra compiler/linker flags for the consumer (the sanitizer build sets them).
+EXTRA=()
+if [ -n "${IHI_CONSUMER_FLAGS:-}" ]; then
+    EXTRA=(-DCMAKE_C_FLAGS="$IHI_CONSUMER_FLAGS" -DCMAKE_CXX_FLAGS="$IHI_CONSUMER_FLAGS" -DCMAKE_EXE_LINKER_FLAGS="$IHI_CONSUMER_FLAGS")
+fi
 SCEN="$SRC/validation/terry_fox/straight_v030.toml"
 if [ "$MODE" = find_package ]; then
     cmake --install "$BUILD" --prefix "$WORK/prefix" >"$WORK/install.log"
     test -f "$WORK/prefix/include/ihi/ihi.hpp" && test -f "$WORK/prefix/include/ihi/c/ihi.h" && test -f "$WORK/prefix/include/ihi/version.hpp"
     ls "$WORK"/prefix/lib*/libihi.a "$WORK"/prefix/lib*/libihi_c.so* "$WORK"/prefix/lib*/cmake/ihi/ihiConfig.cmake >/dev/null
-    cmake -S "$SRC/tests/consumer/find_package" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$WORK/prefix" >"$WORK/configure.log"
+    cmake -S "$SRC/tests/consumer/find_package" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$WORK/prefix" "${EXTRA[@]}" >"$WORK/configure.log"
 else
-    cmake -S "$SRC/tests/consumer/add_subdirectory" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DIHI_SOURCE_DIR="$SRC" >"$WORK/configure.log"
+    cmake -S "$SRC/tests/consumer/add_subdirectory" -B "$WORK/build" -DCMAKE_BUILD_TYPE=Release -DIHI_SOURCE_DIR="$SRC" "${EXTRA[@]}" >"$WORK/configure.log"
     # ihi as a subproject builds neither its tests nor its CLI.
     if grep -q "ihi_unit_tests\|ihi_cli" "$WORK/build/Makefile" 2>/dev/null; then
         echo "consumer: add_subdirectory built ihi's tests or CLI" >&2
