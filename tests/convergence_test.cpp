@@ -118,3 +118,17 @@ TEST(Convergence, DoublePrecisionUnionAgreesWithTheExactOne) {
         EXPECT_NEAR(ra.channel_width_mean, rb.channel_width_mean, 1e-7);
     }
 }
+
+TEST(Convergence, ReentryDilationLeavesFirstPassesUnchanged) {
+    // reentry_dilation acts only when no outside piece is deeper than 0.003 segment lengths (a
+    // hull grazing its own channel): on first passes through ice the loads are unchanged.
+    for (const scenario& a : three_paths()) {
+        scenario b = a;
+        b.model.options.reentry_dilation = 0.0;
+        const run_result ra = run_scenario(a), rb = run_scenario(b);
+        const double tol = 1e-9 * std::abs(rb.total.X.mean);
+        EXPECT_NEAR(ra.total.X.mean, rb.total.X.mean, tol);
+        EXPECT_NEAR(ra.total.Y.mean, rb.total.Y.mean, tol);
+        EXPECT_NEAR(ra.total.N.mean, rb.total.N.mean, tol);
+    }
+}

@@ -38,7 +38,8 @@ TEST(Soak, MillionStepsOfATurnThroughItsOwnChannel) {
     simulation sim(m, make_constant_radius(0.3, 10.0, 0.0, turn_direction::starboard));
     double rss_after_first_lap = 0.0;
     const long lap = static_cast<long>(2 * units::pi * 10.0 / 0.3 / 0.01);
-    double max_abs_N = 0.0;
+    double max_abs_N = 0.0, max_abs_N_late = 0.0;
+    std::size_t vertices_lap3 = 0;
     // Wall time per tenth of the run: shows whether the step cost stays flat over many laps.
     auto t0 = std::chrono::steady_clock::now();
     const long tenth = std::max(1L, steps / 10);
@@ -55,13 +56,24 @@ TEST(Soak, MillionStepsOfATurnThroughItsOwnChannel) {
         const auto& f = sim.forces().total;
         ASSERT_TRUE(std::isfinite(f.X) && std::isfinite(f.Y) && std::isfinite(f.N)) << "step " << k;
         if (k > lap) max_abs_N = std::max(max_abs_N, std::abs(f.N));
+        if (k > 3 * lap) max_abs_N_late = std::max(max_abs_N_late, std::abs(f.N));
         if (k == 2 * lap) rss_after_first_lap = rss_mb();
+        if (k == 3 * lap) vertices_lap3 = sim.channel_vertex_count();
     }
     const double rss_end = rss_mb();
     std::printf("soak: %ld steps (%.1f laps), channel updates %lld, RSS %.1f MB after two laps -> %.1f MB at the end, max |N| after lap 1 %.3g N m\n",
                 steps, static_cast<double>(steps) / lap, static_cast<long long>(sim.channel_updates()), rss_after_first_lap, rss_end, max_abs_N);
     if (steps > 2 * lap) {
         EXPECT_LT(rss_end - rss_after_first_lap, 10.0);
+    }
+    if (steps > 3 * lap) {
+        // Re-entry: once the scallops along the walls are filled (reentry_dilation), later laps
+        // find (almost) nothing to absorb: the channel stops growing (5 % allowance) and the ice
+        // loads stay below 1 % of the first lap's yaw moment (|N| = 228 N m at R = 10 m, 0.3 m/s).
+        std::printf("soak: %zu channel vertices after three laps, %zu at the end; max |N| after lap 3 %.3g N m\n", vertices_lap3,
+                    sim.channel_vertex_count(), max_abs_N_late);
+        EXPECT_LE(sim.channel_vertex_count(), vertices_lap3 + vertices_lap3 / 20);
+        EXPECT_LT(max_abs_N_late, 2.28);
     }
     // After the first lap the hull sails in its own channel: loads stay bounded (no blow-up).
     EXPECT_LT(max_abs_N, 1000.0);

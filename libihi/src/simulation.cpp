@@ -73,6 +73,8 @@ struct simulation::impl {
     bool update_due = false;          // this step ends with a channel update
     bool collecting_outside = false;  // ... and compute_loads() collects the outside tiles
     bool outside_deep = false;        // a piece reached the distance cap: absorb the whole waterline
+    double outside_max_depth = 0.0;   // deepest outside piece of this update [m]
+    std::int64_t reentry_updates = 0; // updates that absorbed the dilated waterline
     std::vector<char> clipped;        // segments clipped by compute_loads() this step  // updates with the waterline inside the channel
     bool poisoned = false;
     force_breakdown f;
@@ -323,6 +325,23 @@ struct simulation::impl {
     // would otherwise add wall vertices lap after lap. -1: any depth.
     double absorb_tol() const { return m->options().absorb_tolerance > 0.0 ? m->options().absorb_tolerance * tol : -1.0; }
 
+    // A convex counter-clockwise ring offset outwards by d (mitred corners; d is far smaller
+    // than the edges, so the offset ring stays convex and simple).
+    ring dilated(const ring& r, double d) {
+        const std::size_t n = r.size();
+        ring out(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec2& p = r[(i + n - 1) % n];
+            const vec2& q = r[i];
+            const vec2& t = r[(i + 1) % n];
+            const double l1 = std::hypot(q.x - p.x, q.y - p.y), l2 = std::hypot(t.x - q.x, t.y - q.y);
+            const vec2 n1{(q.y - p.y) / l1, -(q.x - p.x) / l1}, n2{(t.y - q.y) / l2, -(t.x - q.x) / l2};  // outward (CCW)
+            const double k = d / (1.0 + n1.x * n2.x + n1.y * n2.y);
+            out[i] = {q.x + k * (n1.x + n2.x), q.y + k * (n1.y + n2.y)};
+        }
+        return out;
+    }
+
     // Whether this step ends with a channel update (the hull has moved far enough).
     bool update_is_due() const {
         double moved = 0.0;
@@ -340,6 +359,7 @@ struct simulation::impl {
         const double margin = 2.0 * m->mean_segment_length();
         for (const auto& pc : pieces) {
             if (pc.dm >= deep_cap || pc.d0 >= deep_cap || pc.d1 >= deep_cap) outside_deep = true;
+            outside_max_depth = std::max({outside_max_depth, pc.dm, pc.d0, pc.d1});
             const double xa = a.x + pc.t0 * (b.x - a.x), ya = a.y + pc.t0 * (b.y - a.y);
             const double xb = a.x + pc.t1 * (b.x - a.x), yb = a.y + pc.t1 * (b.y - a.y);
             const auto ks = channel.tiles_over(std::min(xa, xb) - margin, std::max(xa, xb) + margin, std::min(ya, yb) - margin,
@@ -375,7 +395,17 @@ struct simulation::impl {
                 }
                 std::sort(tiles_scratch.begin(), tiles_scratch.end());
                 tiles_scratch.erase(std::unique(tiles_scratch.begin(), tiles_scratch.end()), tiles_scratch.end());
-                channel.absorb(inflated_waterline(), true, &tiles_scratch);
+                const double delta = m->options().reentry_dilation * m->mean_segment_length();
+                if (delta > 0.0 && outside_max_depth < delta) {
+                    // Nothing deeper than delta anywhere: the hull is re-entering its own channel
+                    // and only grazes the scallops that discrete absorptions leave along the walls.
+                    // Absorbing the waterline dilated by delta fills them, so later passes at
+                    // another phase find nothing to absorb (and no contact).
+                    ++reentry_updates;
+                    channel.absorb(dilated(inflated_waterline(), delta), true, &tiles_scratch);
+                } else {
+                    channel.absorb(inflated_waterline(), true, &tiles_scratch);
+                }
             }
         } else {
             channel.absorb(inflated_waterline(), convex);
@@ -398,6 +428,7 @@ struct simulation::impl {
         if (collecting_outside) {
             tiles_scratch.clear();
             outside_deep = false;
+            outside_max_depth = 0.0;
             clipped.assign(wl_earth.size(), 0);
         }
         // 3-5. contact against the channel of the previous step, force modules, sum

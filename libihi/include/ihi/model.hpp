@@ -114,6 +114,11 @@ struct model_options {
     /// contact tolerance do not trigger an absorption (they are not contact either); 0 = any
     /// depth triggers one [-].
     double absorb_tolerance = 0.5;
+    /// With outside_box: an update whose deepest outside piece is shallower than this (in mean
+    /// segment lengths) is a re-entry into the hull's own channel grazing the scallops along its
+    /// walls; it absorbs the waterline dilated by this distance so that later passes find nothing
+    /// to absorb. 0 = off [-].
+    double reentry_dilation = 0.003;
     channel_boolean channel_union = channel_boolean::fast_double;
 };
 

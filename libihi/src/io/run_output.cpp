@@ -401,6 +401,7 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                     {"channel_tile", o.channel_tile},
                     {"channel_absorb", io::name_of(io::absorb_region_names(), o.channel_absorb)},
                     {"absorb_tolerance", o.absorb_tolerance},
+                    {"reentry_dilation", o.reentry_dilation},
                     {"channel_union", io::name_of(io::channel_boolean_names(), o.channel_union)}};
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [k, v] : s.manoeuvre->parameters()) params[k] = v;

@@ -57,6 +57,7 @@ void read_options(io::table_reader& t, model_options& o) {
     number("channel_tile", {0.0, 100.0}, o.channel_tile);
     read_choice(t, "channel_absorb", io::absorb_region_names(), o.channel_absorb);
     number("absorb_tolerance", {0.0, 1.0}, o.absorb_tolerance);
+    number("reentry_dilation", {0.0, 0.1}, o.reentry_dilation);
     read_choice(t, "channel_union", io::channel_boolean_names(), o.channel_union);
     t.finish();
 }
