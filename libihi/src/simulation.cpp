@@ -68,13 +68,11 @@ struct simulation::impl {
     motion_sample pending;
     std::int64_t k = 0;
     std::int64_t updates = 0;
-    std::int64_t skipped_updates = 0;
     std::vector<geometry::tile_key> tiles_scratch;
     bool update_due = false;          // this step ends with a channel update
     bool collecting_outside = false;  // ... and compute_loads() collects the outside tiles
     bool outside_deep = false;        // a piece reached the distance cap: absorb the whole waterline
     double outside_max_depth = 0.0;   // deepest outside piece of this update [m]
-    std::int64_t reentry_updates = 0; // updates that absorbed the dilated waterline
     std::vector<char> clipped;        // segments clipped by compute_loads() this step  // updates with the waterline inside the channel
     bool poisoned = false;
     force_breakdown f;
@@ -389,10 +387,7 @@ struct simulation::impl {
             if (outside_deep) {
                 channel.absorb(inflated_waterline(), convex);
             } else {
-                if (tiles_scratch.empty()) {  // the waterline lies in the channel: nothing to absorb
-                    ++skipped_updates;
-                    return;
-                }
+                if (tiles_scratch.empty()) return;  // the waterline lies in the channel: nothing to absorb
                 std::sort(tiles_scratch.begin(), tiles_scratch.end());
                 tiles_scratch.erase(std::unique(tiles_scratch.begin(), tiles_scratch.end()), tiles_scratch.end());
                 const double delta = m->options().reentry_dilation * m->mean_segment_length();
@@ -401,7 +396,6 @@ struct simulation::impl {
                     // and only grazes the scallops that discrete absorptions leave along the walls.
                     // Absorbing the waterline dilated by delta fills them, so later passes at
                     // another phase find nothing to absorb (and no contact).
-                    ++reentry_updates;
                     channel.absorb(dilated(inflated_waterline(), delta), true, &tiles_scratch);
                 } else {
                     channel.absorb(inflated_waterline(), true, &tiles_scratch);

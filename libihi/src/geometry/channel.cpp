@@ -176,10 +176,9 @@ struct channel_tracker::impl {
         return r;
     }
 
-    bool round_ring(const cgal_polygon& p, const box& b, ring& out) const { return finish_ring(to_double(p), b, out); }
-
-    // Simplified if the result stays simple (exact CGAL test), else as it is if that is simple.
-    bool finish_ring(ring raw, const box& b, ring& out, bool check = true) const {
+    // Simplified if the result stays simple (exact CGAL test), else as it is if that is simple;
+    // unchecked (`check` false): simplified only, the caller validates the whole set.
+    bool finish_ring(ring raw, const box& b, ring& out, bool check) const {
         ring simp = simplify_ring(raw, b);
         if (!check) {
             out.swap(simp);
@@ -207,68 +206,64 @@ struct channel_tracker::impl {
         return pwhs;
     }
 
-    // Rounds the set to a double view (simplified, checked).
-    std::vector<polygon_with_holes> round_set(const cgal_set& set, const box& b) const {
-        std::vector<cgal_pwh> pwhs;
-        set.polygons_with_holes(std::back_inserter(pwhs));
-        std::vector<polygon_with_holes> next;
-        next.reserve(pwhs.size());
-        for (const cgal_pwh& pwh : pwhs) {
-            polygon_with_holes out;
-            if (!round_ring(pwh.outer_boundary(), b, out.outer)) {
-                if (std::abs(CGAL::to_double(pwh.outer_boundary().area())) < min_hole_width * min_hole_width)
-                    continue;  // a dust-sized fragment of open water: ignore
-                throw error(errc::geometry_error,
-                            "channel update: a channel boundary became non-simple after rounding (" +
-                                std::to_string(pwh.outer_boundary().size()) + " vertices)");
-            }
-            for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) {
-                ring hole;
-                if (!round_ring(*h, b, hole)) continue;  // degenerate island: broken
-                const double a = std::abs(signed_area(hole));
-                if (2.0 * a / perimeter(hole) < min_hole_width) continue;  // sliver of ice
-                out.holes.push_back(std::move(hole));
-            }
-            next.push_back(std::move(out));
-        }
-        return next;
-    }
+    // How a union's rings (in double) become the stored tile: simplified and checked ring by ring
+    // (the exact path), simplified only (the fast path validates the whole set), or kept as they are.
+    enum class finish_mode { checked, simplified, raw };
 
-    // The fast path's result, finished like round_set(): simplified, checked, slivers dropped.
-    // The fast union's result is checked once, after simplification, on the whole set
-    // (Boost.Geometry validity, in double); if that fails the unsimplified union is checked and
-    // kept if valid; otherwise the caller falls back to the exact union.
-    bool finish_set(const std::vector<polygon_with_holes>& u, const box& b, std::vector<polygon_with_holes>& next) const {
-        if (finish_set_unchecked(u, b, next, true) && is_valid_set(next)) return true;
-        return finish_set_unchecked(u, b, next, false) && is_valid_set(next);
-    }
-
-    bool finish_set_unchecked(const std::vector<polygon_with_holes>& u, const box& b, std::vector<polygon_with_holes>& next,
-                              bool simplify) const {
+    // Finishes a union's rings: dust-sized fragments of open water and slivers of ice (holes
+    // thinner than min_hole_width) are dropped. Returns false if an outer ring fails
+    // (`bad_vertices`: its vertex count).
+    bool finish_set(const std::vector<polygon_with_holes>& u, const box& b, finish_mode mode, std::vector<polygon_with_holes>& next,
+                    std::size_t& bad_vertices) const {
         next.clear();
+        next.reserve(u.size());
         for (const polygon_with_holes& p : u) {
             polygon_with_holes out;
-            if (!simplify) {
+            if (mode == finish_mode::raw) {
                 out.outer = p.outer;
-                for (const ring& h : p.holes)
-                    if (2.0 * std::abs(signed_area(h)) / perimeter(h) >= min_hole_width) out.holes.push_back(h);
-                next.push_back(std::move(out));
-                continue;
-            }
-            if (!finish_ring(p.outer, b, out.outer, false)) {
-                if (std::abs(signed_area(p.outer)) < min_hole_width * min_hole_width) continue;
+            } else if (!finish_ring(p.outer, b, out.outer, mode == finish_mode::checked)) {
+                if (std::abs(signed_area(p.outer)) < min_hole_width * min_hole_width) continue;  // dust: ignore
+                bad_vertices = p.outer.size();
                 return false;
             }
             for (const ring& h : p.holes) {
                 ring hole;
-                if (!finish_ring(h, b, hole, false)) continue;
-                const double a = std::abs(signed_area(hole));
-                if (2.0 * a / perimeter(hole) < min_hole_width) continue;
+                if (mode == finish_mode::raw)
+                    hole = h;
+                else if (!finish_ring(h, b, hole, mode == finish_mode::checked))
+                    continue;  // degenerate island: broken
+                if (2.0 * std::abs(signed_area(hole)) / perimeter(hole) < min_hole_width) continue;  // sliver of ice
                 out.holes.push_back(std::move(hole));
             }
             next.push_back(std::move(out));
         }
         return true;
+    }
+
+    // Rounds the exact set to a double view (simplified, checked).
+    std::vector<polygon_with_holes> round_set(const cgal_set& set, const box& b) const {
+        std::vector<cgal_pwh> pwhs;
+        set.polygons_with_holes(std::back_inserter(pwhs));
+        std::vector<polygon_with_holes> raw(pwhs.size());
+        for (std::size_t i = 0; i < pwhs.size(); ++i) {
+            raw[i].outer = to_double(pwhs[i].outer_boundary());
+            for (auto h = pwhs[i].holes_begin(); h != pwhs[i].holes_end(); ++h) raw[i].holes.push_back(to_double(*h));
+        }
+        std::vector<polygon_with_holes> next;
+        std::size_t bad = 0;
+        if (!finish_set(raw, b, finish_mode::checked, next, bad))
+            throw error(errc::geometry_error,
+                        "channel update: a channel boundary became non-simple after rounding (" + std::to_string(bad) + " vertices)");
+        return next;
+    }
+
+    // The fast union's result is checked once, after simplification, on the whole set
+    // (Boost.Geometry validity, in double); if that fails the unsimplified union is checked and
+    // kept if valid; otherwise the caller falls back to the exact union.
+    bool finish_fast(const std::vector<polygon_with_holes>& u, const box& b, std::vector<polygon_with_holes>& next) const {
+        std::size_t bad = 0;
+        if (finish_set(u, b, finish_mode::simplified, next, bad) && is_valid_set(next)) return true;
+        return finish_set(u, b, finish_mode::raw, next, bad) && is_valid_set(next);
     }
 
     // Tiles overlapped by a bounding box.
@@ -300,7 +295,7 @@ struct channel_tracker::impl {
                 static const std::vector<polygon_with_holes> none;
                 auto it = tiles.find(k);
                 std::vector<polygon_with_holes> u, next;
-                if (fast_union(it != tiles.end() ? it->second : none, c, b.x0, b.x1, b.y0, b.y1, 1e-9, u) && finish_set(u, b, next)) {
+                if (fast_union(it != tiles.end() ? it->second : none, c, b.x0, b.x1, b.y0, b.y1, 1e-9, u) && finish_fast(u, b, next)) {
                     tiles[k] = std::move(next);
                     changed.push_back(k);
                     ++fast_unions;
