@@ -472,74 +472,68 @@ int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
         c.id = "fig4b";
         c.title = "4b. Channel outlines at the end of the run (earth frame)";
         c.xlabel = "x [m] (model)";
-        c.ylabel = "y [m] (model, starboard)";
+        c.ylabel = "-y [m] (model; port up)";
         c.equal_aspect = true;
         c.height = 460;
         const char* colors[] = {C_BREAK, C_CLEAR, C_MEAS};
+        // y to starboard is drawn downwards.
+        auto ring_series = [](const json& ring, const std::string& name, const char* color) {
+            series s = mk(name, color, true, false, false);
+            s.closed = true;
+            s.legend = !name.empty();
+            for (const auto& v : ring) {
+                s.x.push_back(v[0].get<double>());
+                s.y.push_back(-v[1].get<double>());
+            }
+            return s;
+        };
+        // View: the tracks plus one waterline length each way (the initial open water is larger).
+        double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
         int k = 0;
         for (const std::string id : {"straight_v030", "drift_r10_v030_p00", "drift_r10_v030_p20"}) {
             if (!has(id)) continue;
             std::ifstream in(tmp / "runs" / id / "channel.json");
             const json j = json::parse(in, nullptr, false);
             if (j.is_discarded()) continue;
-            bool first = true;
-            // View: the tracks plus one waterline length (the initial open water is larger).
             const double Lw = by_id.at(id)->sc.model.hull.length;
             for (const auto& t : j["track"]) {
                 const double x = t[1].get<double>(), y = -t[2].get<double>();
-                if (c.xmin >= c.xmax) {
-                    c.xmin = x - Lw;
-                    c.xmax = x + Lw;
-                    c.ymin = y - Lw;
-                    c.ymax = y + Lw;
-                }
-                c.xmin = std::min(c.xmin, x - Lw);
-                c.xmax = std::max(c.xmax, x + Lw);
-                c.ymin = std::min(c.ymin, y - Lw);
-                c.ymax = std::max(c.ymax, y + Lw);
+                x0 = std::min(x0, x - Lw);
+                x1 = std::max(x1, x + Lw);
+                y0 = std::min(y0, y - Lw);
+                y1 = std::max(y1, y + Lw);
             }
+            const char* color = colors[k++ % 3];
+            bool first = true;
             for (const auto& p : j["channel"]) {
-                for (const json* ring : {&p["outer"]}) {
-                    series s = mk(first ? id : "", colors[k % 3], true, false, false);
-                    s.closed = true;
-                    s.legend = first;
-                    for (const auto& v : *ring) {
-                        s.x.push_back(v[0].get<double>());
-                        s.y.push_back(-v[1].get<double>());  // y to starboard drawn downwards
-                    }
-                    c.data.push_back(s);
-                    first = false;
-                }
-                for (const auto& h : p["holes"]) {
-                    series s = mk("", colors[k % 3], true, false, false);
-                    s.closed = true;
-                    s.legend = false;
-                    for (const auto& v : h) {
-                        s.x.push_back(v[0].get<double>());
-                        s.y.push_back(-v[1].get<double>());
-                    }
-                    c.data.push_back(s);
-                }
+                c.data.push_back(ring_series(p["outer"], first ? id : "", color));
+                first = false;
+                for (const auto& h : p["holes"]) c.data.push_back(ring_series(h, "", color));
             }
-            ++k;
+        }
+        if (x0 < x1) {
+            c.xmin = x0;
+            c.xmax = x1;
+            c.ymin = y0;
+            c.ymax = y1;
         }
         if (c.data.empty()) missing_note(c, "none of straight_v030, drift_r10_v030_p00/p20 selected");
-        c.ylabel = "-y [m] (model; port up)";
         figs.push_back({c, "Open water and broken ice (inside the outlines), including the open water behind the initial ice edge."});
     }
     for (const std::string kind : {"pure_sway_v060", "pure_yaw_v060"}) {  // 5. time histories
+        const bool sway = kind == "pure_sway_v060";
+        csv_table t;
+        if (has(kind)) t = read_csv((tmp / "runs" / kind / "timeseries.csv").string());
+        const auto tt = t.numbers("t_s");
         for (int which = 0; which < 2; ++which) {
             chart c;
-            const bool sway = kind == "pure_sway_v060";
-            c.id = std::string(sway ? "fig5" : "fig5") + (sway ? (which == 0 ? "a" : "b") : (which == 0 ? "c" : "d"));
-            c.title = fmt::format("5{}. {}: {}", sway ? (which == 0 ? "a" : "b") : (which == 0 ? "c" : "d"), sway ? "PMM pure sway" : "PMM pure yaw",
-                                  which == 0 ? "X and Y" : "N");
+            const char* letter = sway ? (which == 0 ? "a" : "b") : (which == 0 ? "c" : "d");
+            c.id = std::string("fig5") + letter;
+            c.title = fmt::format("5{}. {}: {}", letter, sway ? "PMM pure sway" : "PMM pure yaw", which == 0 ? "X and Y" : "N");
             c.xlabel = "time [s] (model)";
             c.ylabel = which == 0 ? "force [N] (model)" : "yaw moment N [N m] (model)";
             c.zero_line = true;
             if (has(kind)) {
-                const csv_table t = read_csv((tmp / "runs" / kind / "timeseries.csv").string());
-                const auto tt = t.numbers("t_s");
                 if (which == 0) {
                     c.data.push_back(mk("X", C_BREAK, true, false, false, tt, t.numbers("X_total_N")));
                     c.data.push_back(mk("Y", C_CLEAR, true, false, false, tt, t.numbers("Y_total_N")));
