@@ -18,6 +18,7 @@
 #include "fmu.hpp"
 #include "hull_import.hpp"
 #include "hv.hpp"
+#include "ihi/options.hpp"
 #include "ihi/ihi.hpp"
 #include "naval.hpp"
 #include "sweep.hpp"
@@ -240,6 +241,10 @@ int main(int argc, char** argv) {
     fmu->add_option("--binary", fo.binary, "the ihi_fmu.so to package (default: the one built or installed with this ihi)");
     sweep_command swc;
     register_sweep(app, swc);
+    auto* opts = app.add_subcommand("options", "list the model options of a scenario's [options] table: key, default, allowed range, meaning");
+    bool opts_markdown = false, opts_toml = false;
+    opts->add_flag("--markdown", opts_markdown, "as the README's Markdown tables (generated from the library's table of options)");
+    opts->add_flag("--toml", opts_toml, "the defaults as an [options] table that a scenario takes as it is");
 
     CLI11_PARSE(app, argc, argv);
     // Relative input paths not found from the current directory are looked up in the data
@@ -305,6 +310,15 @@ int main(int argc, char** argv) {
             return run_fmu(fo);
         } else if (*hv) {
             return run_hv(hvo);
+        } else if (*opts) {
+            if (opts_markdown)
+                fmt::print("{}", ihi::options_markdown());
+            else if (opts_toml)
+                fmt::print("{}", ihi::options_toml(ihi::model_options{}));
+            else
+                for (const ihi::option_info& d : ihi::model_option_table())
+                    fmt::print("{:<28} {:<15} {}\n", d.file_key(), d.module, d.allowed());
+            return 0;
         } else if (*swc.cmd) {
             return run_sweep_command(swc);
         } else if (*bench) {

@@ -31,11 +31,13 @@ add_library(ihi STATIC
   src/hull_surface.cpp
   src/ice.cpp
   src/model.cpp
+  src/options.cpp
   src/simulation.cpp
   src/statistics.cpp
   src/series_statistics.cpp
   src/spectrum.cpp
   src/signal.cpp
+  src/geometry/channel_index.cpp
   src/geometry/contact.cpp
   src/geometry/fast_union.cpp
   src/forces/ice_mechanics.cpp
@@ -52,16 +54,17 @@ add_library(ihi STATIC
   src/dynamics/estimate.cpp
   src/io/dynamics_io.cpp
   src/io/numeric_csv.cpp
+  src/io/table_io.cpp
   src/io/toml_reader.cpp
   src/io/scenario.cpp
   src/io/hull_io.cpp
-  src/io/run_output.cpp
+  src/io/run.cpp
   src/io/run_driver.cpp
   src/io/run_writers.cpp
   src/io/output_directory.cpp
   src/io/spill.cpp
   src/io/sweep.cpp
-  src/io/measured.cpp
+  src/io/validation.cpp
   src/io/mesh_io.cpp
   src/io/offsets_io.cpp
 )

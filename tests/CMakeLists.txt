@@ -63,10 +63,13 @@ ihi_add_test_executable(ihi_integration_tests integration
   faults_test.cpp
   hull_import_run_test.cpp
   io/run_directory_test.cpp
+  io/options_table_test.cpp
   # The C ABI compiled in, so that a test reaches the same library copy as its fault hook.
   ${PROJECT_SOURCE_DIR}/libihi/src/c_api.cpp
 )
 add_dependencies(ihi_integration_tests ihi_cli)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+target_link_libraries(ihi_integration_tests PRIVATE nlohmann_json::nlohmann_json)  # reads summary.json
 # Peak heap of whole runs (a counting global operator new: its own executable).
 ihi_add_test_executable(ihi_memory_tests integration io/run_memory_test.cpp)
 

@@ -15,7 +15,7 @@ double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 scenario cusp_straight(double v = 0.3, double duration = 40.0, double steady_from = 20.0) {
     scenario s = test::straight_scenario(v, duration, steady_from);
-    s.model.options.process = breaking_process::cusp_cycle;
+    s.model.options.breaking_process = breaking_process_kind::cusp_cycle;
     return s;
 }
 
@@ -94,7 +94,7 @@ TEST(CuspCycleRun, ResistanceRisesWithSpeed) {
     // with v_n (C_v < 0: more cusps per metre). Measured: -156.8 N -> -171.6 N.
     scenario slow = load_scenario(test::source_path("validation/terry_fox/straight_v010.toml"));
     scenario fast = load_scenario(test::source_path("validation/terry_fox/straight_v060.toml"));
-    slow.model.options.process = fast.model.options.process = breaking_process::cusp_cycle;
+    slow.model.options.breaking_process = fast.model.options.breaking_process = breaking_process_kind::cusp_cycle;
     const run_result a = run_scenario(slow), b = run_scenario(fast);
     EXPECT_LT(b.total.X.mean, a.total.X.mean * 1.05);  // X < 0: at least 5 % more resistance
     EXPECT_LT(b.clearing.X.mean, 10.0 * a.clearing.X.mean);
@@ -171,7 +171,7 @@ TEST(CuspCycleRun, NoIceNoLoadAndTheMeanLineLoadProcessIsUntouched) {
     EXPECT_EQ(r.total.Y.mean, 0.0);
     // The default process has no events.
     scenario d = test::straight_scenario(0.3, 20.0, 10.0);
-    ASSERT_EQ(d.model.options.process, breaking_process::mean_line_load);
+    ASSERT_EQ(d.model.options.breaking_process, breaking_process_kind::mean_line_load);
     EXPECT_EQ(run_events(d, 0.0).count, 0);
 }
 
@@ -181,9 +181,9 @@ TEST(CuspCycleRun, PortAndStarboardTurnsMirror) {
     // sequence of cusps, so the means agree statistically, not bit for bit: within 2 % of the
     // sway and yaw scale |Y| + 0.01 |X|, |N| + 0.01 |X| L (measured: 0.2 %).
     scenario s = load_scenario(test::source_path("validation/terry_fox/drift_r10_v030_p05.toml"));
-    s.model.options.process = breaking_process::cusp_cycle;
+    s.model.options.breaking_process = breaking_process_kind::cusp_cycle;
     scenario p = load_scenario(test::source_path("validation/terry_fox/drift_r10_v030_p05.toml"), {{"manoeuvre.turn", "\"port\""}});
-    p.model.options.process = breaking_process::cusp_cycle;
+    p.model.options.breaking_process = breaking_process_kind::cusp_cycle;
     const run_result a = run_scenario(s), b = run_scenario(p);
     const double L = make_model(s.model)->def().hull.length;
     EXPECT_NEAR(b.total.X.mean, a.total.X.mean, 0.02 * std::abs(a.total.X.mean));

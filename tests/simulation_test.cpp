@@ -487,8 +487,8 @@ TEST(Simulation, ModelsAreBuiltValidatedOnly) {
     // make_model() checks the options a C++ embedder sets in code as the scenario reader checks
     // file keys: NaN and out-of-range values are refused with the option and its range.
     for (auto [field, value, expected] :
-         {std::tuple{&model_options::absorb_tolerance, std::nan(""), "options.absorb_tolerance: nan is out of range (allowed: [0, 1] segment lengths)"},
-          std::tuple{&model_options::absorb_tolerance, 1.5, "options.absorb_tolerance: 1.5 is out of range (allowed: [0, 1] segment lengths)"},
+         {std::tuple{&model_options::absorb_tolerance, std::nan(""), "options.absorb_tolerance: nan is out of range (allowed: [0, 1] contact tolerances)"},
+          std::tuple{&model_options::absorb_tolerance, 1.5, "options.absorb_tolerance: 1.5 is out of range (allowed: [0, 1] contact tolerances)"},
           std::tuple{&model_options::reentry_dilation, std::nan(""), "options.reentry_dilation: nan is out of range (allowed: [0, 0.1] segment lengths)"},
           std::tuple{&model_options::reentry_dilation, -0.01, "options.reentry_dilation: -0.01 is out of range (allowed: [0, 0.1] segment lengths)"}}) {
         model_def d = test::straight_scenario().model;

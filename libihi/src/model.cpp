@@ -5,50 +5,14 @@
 
 #include <fmt/format.h>
 
+#include "geometry/channel.hpp"
 #include "ihi/error.hpp"
+#include "model_constants.hpp"
+#include "ihi/options.hpp"
 #include "ihi/units.hpp"
 
 namespace ihi {
 namespace {
-
-[[noreturn]] void bad_option(const char* key, double v, const char* allowed) {
-    throw error(errc::invalid_input, fmt::format("model: {}: {:g} is out of range (allowed: {})", key, v, allowed));
-}
-
-void validate_options(const model_options& o) {
-    auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-    if (!in(o.breaking_factor, 0.0, 100.0)) bad_option("options.breaking_factor", o.breaking_factor, "[0, 100]");
-    if (!in(o.in_plane_eccentricity, 0.0, 0.5)) bad_option("options.in_plane_eccentricity", o.in_plane_eccentricity, "[0, 0.5]");
-    if (!in(o.cusp_coefficient, 0.0, 100.0) || o.cusp_coefficient <= 0) bad_option("options.cusp_coefficient", o.cusp_coefficient, "(0, 100]");
-    if (!in(o.cusp_angle, 0.01, units::pi)) bad_option("options.cusp_angle", o.cusp_angle, "[0.01, pi] rad");
-    if (!in(o.cusp_duty_factor, 0.0, 1.0)) bad_option("options.cusp_duty_factor", o.cusp_duty_factor, "[0, 1] (0 = automatic)");
-    if (!in(o.breaking_length_coeff, 1e-3, 10.0)) bad_option("options.breaking_length_coeff", o.breaking_length_coeff, "[0.001, 10]");
-    if (!in(o.breaking_length_speed_coeff, -100.0, 100.0)) bad_option("options.breaking_length_speed_coeff", o.breaking_length_speed_coeff, "[-100, 100] s/m");
-    if (!in(o.min_breaking_length_factor, 1e-3, 1.0)) bad_option("options.min_breaking_length_factor", o.min_breaking_length_factor, "[0.001, 1]");
-    if (!in(o.drag_coefficient, 0.0, 10.0)) bad_option("options.drag_coefficient", o.drag_coefficient, "[0, 10]");
-    if (!in(o.added_mass_factor, 0.0, 2.0)) bad_option("options.added_mass_factor", o.added_mass_factor, "[0, 2]");
-    if (!in(o.bottom_length_fraction, 0.0, 1.0)) bad_option("options.bottom_length_fraction", o.bottom_length_fraction, "[0, 1]");
-    if (o.segments_per_side < 4 || o.segments_per_side > 4000) bad_option("options.segments_per_side", o.segments_per_side, "[4, 4000]");
-    if (!in(o.channel_update_distance, 0.0, 10.0)) bad_option("options.channel_update_distance", o.channel_update_distance, "[0, 10] segment lengths");
-    if (!in(o.channel_update_min_distance, 0.0, 0.1))
-        bad_option("options.channel_update_min_distance", o.channel_update_min_distance, "[0, 0.1] waterline lengths");
-    if (!in(o.contact_tolerance, 1e-9, 0.1)) bad_option("options.contact_tolerance", o.contact_tolerance, "[1e-9, 0.1] segment lengths");
-    if (!in(o.channel_simplify, 0.0, 1.0)) bad_option("options.channel_simplify", o.channel_simplify, "[0, 1] contact tolerances");
-    if (!in(o.channel_tile, 0.0, 100.0) || (o.channel_tile > 0.0 && o.channel_tile < 0.05))
-        bad_option("options.channel_tile", o.channel_tile, "0 (no tiles) or [0.05, 100] waterline lengths");
-    if (!in(o.cusp_angle_min, units::deg_to_rad(1.0), units::deg_to_rad(360.0)))
-        bad_option("options.cusp_angle_min", o.cusp_angle_min, "[1, 360] deg in rad");
-    if (!in(o.cusp_angle_max, o.cusp_angle_min, units::deg_to_rad(360.0)))
-        bad_option("options.cusp_angle_max", o.cusp_angle_max, "[cusp_angle_min, 360 deg] in rad");
-    if (!in(o.cusp_zone_length, 0.1, 10.0)) bad_option("options.cusp_zone_length", o.cusp_zone_length, "[0.1, 10] breaking lengths");
-    if (o.cusp_arc_vertices < 8 || o.cusp_arc_vertices > 64) bad_option("options.cusp_arc_vertices", o.cusp_arc_vertices, "[8, 64]");
-    if (!in(o.cusp_scatter, 0.0, 0.45)) bad_option("options.cusp_scatter", o.cusp_scatter, "[0, 0.45]");
-    if (!in(o.cusp_sliding_angle, 0.0, units::deg_to_rad(45.0))) bad_option("options.cusp_sliding_angle", o.cusp_sliding_angle, "[0, 45] deg in rad");
-    if (!in(o.cusp_clearing_advance, 0.01, 10.0)) bad_option("options.cusp_clearing_advance", o.cusp_clearing_advance, "[0.01, 10] breaking lengths");
-    // The same ranges as the scenario reader's: a C++ embedder gets them too (NaN included).
-    if (!in(o.absorb_tolerance, 0.0, 1.0)) bad_option("options.absorb_tolerance", o.absorb_tolerance, "[0, 1] segment lengths");
-    if (!in(o.reentry_dilation, 0.0, 0.1)) bad_option("options.reentry_dilation", o.reentry_dilation, "[0, 0.1] segment lengths");
-}
 
 // Resamples one side (stem to stern) into n segments. Corners (the ends and nodes where the
 // direction turns by more than 15 deg) are kept; each stretch between corners gets segments in
@@ -144,7 +108,33 @@ model::model(model_def def, construct_key) : def_(std::move(def)) {
     stem_psi_ = stbd.front().psi;
     stern_psi_ = stbd.back().psi;
     if (def_.dynamics) dynamics_ = std::make_shared<const ship_dynamics>(*def_.dynamics, def_.hull);
+    constants_ = std::make_shared<const detail::model_constants>(detail::make_model_constants(*this));
 }
+
+namespace detail {
+
+// Turns to the right up to this [rad] still count as straight when deciding whether the
+// waterline is convex: rounding in the resampling leaves up to ~1e-14 rad (measured: 72 such
+// vertices at 480 segments per side on the Terry Fox model); a real notch turns far more.
+constexpr double convex_rounding_turn = 1e-9;
+
+model_constants make_model_constants(const model& m) {
+    const model_options& o = m.options();
+    model_constants c;
+    c.modules = forces::make_module_context(m);
+    c.update_distance = m.channel_update_distance();
+    if (c.update_distance > 0.0) c.update_excess = c.update_distance - o.channel_update_distance * m.mean_segment_length();
+    c.tol = o.contact_tolerance * m.mean_segment_length();
+    c.midship = 0.5 * (m.x_fore() + m.x_aft());
+    // Resampled points on a straight stretch of the hull's waterline lie a rounding error on
+    // either side of it: a waterline convex to rounding takes the convex path of the channel
+    // update (outside_box, double-precision clipping and union; docs/model.md §2.2), as an
+    // exactly convex one does (placed in the earth frame, both are convex to rounding only).
+    c.convex = geometry::is_convex(m.waterline()) || geometry::is_convex_to_rounding(m.waterline(), convex_rounding_turn);
+    return c;
+}
+
+}  // namespace detail
 
 std::shared_ptr<const model> make_model(model_def def) {
     validate_hull(def.hull);
@@ -153,7 +143,7 @@ std::shared_ptr<const model> make_model(model_def def) {
     // (C_v v dimensionless: C_v x sqrt(lambda) at model scale).
     if (std::isnan(def.options.breaking_length_speed_coeff))
         def.options.breaking_length_speed_coeff = full_scale_breaking_length_speed_coeff / std::sqrt(def.hull.scale);
-    validate_options(def.options);
+    check_model_options(def.options);  // the table of options (ihi/options.hpp)
     if (!std::isfinite(def.dt) || def.dt <= 0.0 || def.dt > 10.0)
         throw error(errc::invalid_input, fmt::format("model: simulation.dt: {:g} s is out of range (allowed: (0, 10] s)", def.dt));
     const auto& c = def.initial_channel;

@@ -16,6 +16,7 @@
 #include "forces/cusp.hpp"
 #include "fault.hpp"
 #include "forces/modules.hpp"
+#include "model_constants.hpp"
 #include "geometry/channel.hpp"
 #include "geometry/contact.hpp"
 #include "ihi/error.hpp"
@@ -154,14 +155,9 @@ std::uint64_t model_fingerprint(const model& m) {
     f.add(o.channel_update_distance);
     f.add(o.channel_update_min_distance);
     f.add(o.contact_tolerance);
-    f.add(static_cast<std::uint8_t>(o.process));
+    f.add(static_cast<std::uint8_t>(o.breaking_process));
     return f.h;
 }
-
-// Turns to the right up to this [rad] still count as straight when deciding whether the
-// waterline is convex: rounding in the resampling leaves up to ~1e-14 rad (measured: 72 such
-// vertices at 480 segments per side on the Terry Fox model); a real notch turns far more.
-constexpr double convex_rounding_turn = 1e-9;
 
 // Host headings beyond this are refused as garbage (1e4 rad, about 1600 turns: far more than any
 // run, and sin/cos keep 1e-12 rad resolution there).
@@ -197,16 +193,8 @@ struct simulation::impl {
     std::shared_ptr<const motion> mo;
     std::shared_ptr<const control_law> law;  // mode 3 with a control law
     bool free_mode = false;
-    forces::module_context modules;  // options, hull dimensions and ice constants (of ice_now) of the force modules
-    double update_distance;  // [m]
-    // How far the floor (docs/model.md §2.2) raises the update distance above
-    // channel_update_distance segment lengths [m]: penetrations reach update distance plus one
-    // step, so the distance cap and the outside_box margins grow by it (0 where the floor does
-    // not act: exactly one and two segment lengths as without it).
-    double update_excess = 0.0;
-    double tol;              // contact tolerance [m]
-    double midship = 0.0;    // x of mid-length of the waterline [m]
-    bool convex = false;     // the waterline is convex (cheaper channel updates)
+    const detail::model_constants* mc;  // what the pipeline derives from the model (computed once by make_model)
+    forces::module_context modules;  // the model's module context, with the ice constants of ice_now
 
     // --- the simulation state: what write() serialises and read() restores
     actuator_state act;
@@ -237,7 +225,7 @@ struct simulation::impl {
     step_context ctx;
 
     impl(std::shared_ptr<const model> model_, std::shared_ptr<const motion> motion_, motion_sample initial)
-        : m(std::move(model_)), mo(std::move(motion_)), modules(forces::make_module_context(*m)), ice_now(m->ice()),
+        : m(std::move(model_)), mo(std::move(motion_)), mc(&m->constants()), modules(mc->modules), ice_now(m->ice()),
           channel(initial_rings(*m, initial), m->options().channel_tile * m->def().hull.length,
                   m->options().channel_simplify * m->options().contact_tolerance * m->mean_segment_length(),
                   m->options().contact_tolerance * m->mean_segment_length(),
@@ -246,21 +234,9 @@ struct simulation::impl {
                        initial.pose.y - 0.5 * m->options().channel_tile * m->def().hull.length},
                   m->options().channel_union == channel_boolean::fast_double),
           state(initial), pending(initial) {
-        const auto& o = m->options();
-        update_distance = m->channel_update_distance();
-        if (update_distance > 0.0)
-            update_excess = update_distance - o.channel_update_distance * m->mean_segment_length();
-        tol = o.contact_tolerance * m->mean_segment_length();
         loads.resize(m->segments().size());
-        midship = 0.5 * (m->x_fore() + m->x_aft());
         place_waterline();
-        // Resampled points on a straight stretch of the hull's waterline lie a rounding error on
-        // either side of it: a waterline convex to rounding takes the convex path of the channel
-        // update (outside_box, double-precision clipping and union; docs/model.md §2.2), as an
-        // exactly convex one does (placed in the earth frame, both are convex to rounding only).
-        convex = geometry::is_convex(m->waterline()) ||
-                 geometry::is_convex_to_rounding(m->waterline(), convex_rounding_turn);
-        channel.absorb(wl_earth, convex);
+        channel.absorb(wl_earth, mc->convex);
         wl_at_update = wl_earth;
         edges.update(channel.tiles(), channel.tile_size(), nullptr, channel.tile_origin());
         if (!m->def().open_water)
@@ -580,7 +556,7 @@ struct simulation::impl {
             return;
         }
         ctx.update_due = update_is_due();
-        ctx.collect_outside = ctx.update_due && convex && m->options().channel_absorb == absorb_region::outside_box;
+        ctx.collect_outside = ctx.update_due && mc->convex && m->options().channel_absorb == absorb_region::outside_box;
     }
 
     // Stage 4, find contacts: the contact set. Each segment moving into the ice at an end is
@@ -595,7 +571,7 @@ struct simulation::impl {
         // distance adds to it, penetration_cap()); in the cusp cycle, where the edge is the real
         // ice edge and a contact crushes until it fails, up to the largest breaking length.
         const double cap = cusp_cycle() ? std::max(m->mean_segment_length(), cusp_depth_cap()) : penetration_cap();
-        const double clip_tol = ctx.collect_outside ? std::min(tol, absorb_tol()) : tol;
+        const double clip_tol = ctx.collect_outside ? std::min(mc->tol, absorb_tol()) : mc->tol;
         const auto& segs = m->segments();
         ctx.vertex_pen.assign(segs.size(), std::numeric_limits<double>::quiet_NaN());
         for (std::size_t i = 0; i < segs.size(); ++i) {
@@ -611,13 +587,13 @@ struct simulation::impl {
             const std::size_t first = cs.outside.size();
             for (const geometry::contact_piece& pc : ctx.clip) {
                 cs.outside.push_back({pc.t0, pc.t1, pc.d0, pc.dm, pc.d1});
-                warn(warning::penetration_capped, pc.dm > tol && std::max({pc.d0, pc.dm, pc.d1}) >= cap);
+                warn(warning::penetration_capped, pc.dm > mc->tol && std::max({pc.d0, pc.dm, pc.d1}) >= cap);
             }
-            forces::add_clipped_segment(cs, i, sg, first, tol, modules.ice.h);
+            forces::add_clipped_segment(cs, i, sg, first, mc->tol, modules.ice.h);
         }
     }
 
-    bool cusp_cycle() const { return m->options().process == breaking_process::cusp_cycle; }
+    bool cusp_cycle() const { return m->options().breaking_process == breaking_process_kind::cusp_cycle; }
     // Deepest penetration the cusp cycle must see: above the breaking length at rest (C_v < 0
     // only shortens it; with C_v > 0, at a normal speed of 1 m/s).
     double cusp_depth_cap() const {
@@ -757,7 +733,7 @@ struct simulation::impl {
             contact.n_contact += 1;
             const hull_segment& sg = segs[sc.segment];
             const double xmid = 0.5 * (sg.p1.x + sg.p2.x), ymid = 0.5 * (sg.p1.y + sg.p2.y);
-            contact.n[ymid >= 0.0 ? 1 : 0][xmid >= midship ? 1 : 0][static_cast<int>(out.mode)] += 1;
+            contact.n[ymid >= 0.0 ? 1 : 0][xmid >= mc->midship ? 1 : 0][static_cast<int>(out.mode)] += 1;
             contact.contact_length += out.contact_length;
             if (out.mode == failure_mode::crushing) ++contact.n_crushing;
             if (out.mode == failure_mode::bending) ++contact.n_bending;
@@ -772,7 +748,7 @@ struct simulation::impl {
     // Pieces outside by less than this (< the contact tolerance) are neither contact nor absorbed:
     // re-entering its own channel, the hull's sub-micrometre overlaps with the scalloped walls
     // would otherwise add wall vertices lap after lap. -1: any depth.
-    double absorb_tol() const { return m->options().absorb_tolerance > 0.0 ? m->options().absorb_tolerance * tol : -1.0; }
+    double absorb_tol() const { return m->options().absorb_tolerance > 0.0 ? m->options().absorb_tolerance * mc->tol : -1.0; }
 
     // A convex counter-clockwise ring offset outwards by d (mitred corners; d is far smaller
     // than the edges, so the offset ring stays convex and simple).
@@ -796,7 +772,7 @@ struct simulation::impl {
         double moved = 0.0;
         for (std::size_t i = 0; i < wl_earth.size(); ++i)
             moved = std::max(moved, std::hypot(wl_earth[i].x - wl_at_update[i].x, wl_earth[i].y - wl_at_update[i].y));
-        return moved >= update_distance && moved > 0.0;
+        return moved >= mc->update_distance && moved > 0.0;
     }
 
     // Stage 9, update channel, once the hull has moved the update distance.
@@ -811,7 +787,7 @@ struct simulation::impl {
         if (ctx.collect_outside) {
             if (!absorb_outside()) return;  // the waterline lies in the channel: nothing to absorb
         } else {
-            channel.absorb(inflated_waterline(), convex);
+            channel.absorb(inflated_waterline(), mc->convex);
         }
         edges.update(channel.tiles(), channel.tile_size(), &channel.changed(), channel.tile_origin());
     }
@@ -824,7 +800,7 @@ struct simulation::impl {
 
     // Penetrations are measured (and recorded) up to one segment length, plus the update
     // excess where the floor acts.
-    double penetration_cap() const { return m->mean_segment_length() + update_excess; }
+    double penetration_cap() const { return m->mean_segment_length() + mc->update_excess; }
 
     // With outside_box: the tiles (into ctx.tiles) around the pieces of segment a-b outside the
     // channel. Each piece's box is grown by two segment lengths (plus the update excess), which
@@ -834,7 +810,7 @@ struct simulation::impl {
     // waterline instead.
     template <class Piece>
     void note_outside(const vec2& a, const vec2& b, const Piece* pieces, std::size_t count, double deep_cap, outside_region& reg) {
-        const double margin = 2.0 * m->mean_segment_length() + update_excess;
+        const double margin = 2.0 * m->mean_segment_length() + mc->update_excess;
         for (std::size_t n = 0; n < count; ++n) {
             const Piece& pc = pieces[n];
             if (pc.dm >= deep_cap || pc.d0 >= deep_cap || pc.d1 >= deep_cap) reg.deep = true;
@@ -872,7 +848,7 @@ struct simulation::impl {
             note_outside(a, b, ctx.clip.data(), ctx.clip.size(), cap, reg);
         }
         if (reg.deep) {
-            channel.absorb(inflated_waterline(), convex);
+            channel.absorb(inflated_waterline(), mc->convex);
             return true;
         }
         if (ctx.tiles.empty()) return false;

@@ -73,7 +73,7 @@ TEST(Breaking, FactorAndLindqvistSpeedFactorScaleTheLoad) {
     o.breaking_factor = 2.0;
     EXPECT_NEAR(breaking_line_load(ice, o, k).n, 2.0 * base, 1e-12);
     o.breaking_factor = 1.0;
-    o.breaking_speed = speed_factor::lindqvist;
+    o.breaking_speed_factor = speed_factor::lindqvist;
     // (1 + 1.4 v_n / sqrt(g h)) = 1 + 1.4 * 0.3 / 0.62631 = 1.6706
     EXPECT_NEAR(breaking_line_load(ice, o, k).n / base, 1.0 + 1.4 * 0.3 / std::sqrt(units::g * 0.04), 1e-12);
 }

@@ -44,7 +44,7 @@ TEST(Clearing, TurningDragAddsInBendingMode) {
                         clearing_line_load(ice, o, k, failure_mode::crushing, vn);
     EXPECT_NEAR(diff, f_turn / (s + 0.01 * c), 1e-12);
     // The literal thesis constant differs but is of the same order.
-    o.turning = turning_drag::literal_0_1675;
+    o.turning_drag = turning_drag_kind::literal_0_1675;
     const double lit = clearing_line_load(ice, o, k, failure_mode::bending, vn) -
                        clearing_line_load(ice, o, k, failure_mode::crushing, vn);
     EXPECT_GT(lit, 0.2 * diff);
@@ -76,9 +76,9 @@ TEST(Clearing, ClearingVelocityChoices) {
     o.breaking_length_speed_coeff = -0.4669;  // the Terry Fox model-scale C_v (-0.1 s/m x sqrt 21.8, rounded)
     const forces::point_kinematics k{units::deg_to_rad(50.0), 0.1, 0.2};
     const double local = clearing_line_load(ice, o, k, failure_mode::crushing, 0.3);
-    o.clearing_speed = clearing_velocity::local_normal;
+    o.clearing_velocity = clearing_velocity_kind::local_normal;
     const double normal = clearing_line_load(ice, o, k, failure_mode::crushing, 0.3);
-    o.clearing_speed = clearing_velocity::ship_speed;
+    o.clearing_velocity = clearing_velocity_kind::ship_speed;
     const double ship = clearing_line_load(ice, o, k, failure_mode::crushing, 0.3);
     // Energy ~ V^2: |v_P|^2 = 0.05, v_n^2 = 0.01, V^2 = 0.09.
     EXPECT_NEAR(local / normal, 5.0, 1e-9);
@@ -94,7 +94,7 @@ TEST(Clearing, LiteralTurningFloorsTheAngleFactorAndCountsIt) {
     // mode's sliding term (bending differs from crushing only by turning).
     const auto ice = model_ice();
     model_options o;
-    o.turning = turning_drag::literal_0_1675;
+    o.turning_drag = turning_drag_kind::literal_0_1675;
     o.breaking_length_speed_coeff = 0.0;
     const double vn = 0.2;
     std::int64_t floors = 0;
@@ -110,7 +110,7 @@ TEST(Clearing, LiteralTurningFloorsTheAngleFactorAndCountsIt) {
     clearing_line_load(ice, o, {units::deg_to_rad(60.0), vn, 0.0}, failure_mode::bending, 0.2, &floors);
     EXPECT_EQ(floors, 1);
     // The default (moment-consistent) turning has no such factor.
-    o.turning = turning_drag::moment_consistent;
+    o.turning_drag = turning_drag_kind::moment_consistent;
     clearing_line_load(ice, o, {psi, vn, 0.0}, failure_mode::bending, 0.2, &floors);
     EXPECT_EQ(floors, 1);
 }

@@ -25,7 +25,7 @@ ice_constants model_ice(double mu = 0.0) {
 
 model_options cusp_options() {
     model_options o;
-    o.process = breaking_process::cusp_cycle;
+    o.breaking_process = breaking_process_kind::cusp_cycle;
     o.in_plane_correction = false;
     o.breaking_length_speed_coeff = 0.0;
     return o;
@@ -170,7 +170,7 @@ TEST(CuspCycle, ALoadingContactCarriesTheTrapezoidOfItsRampAndFailsAtItsStrength
     // Area now L d / cos psi, before L (d - 0.001) / cos psi; force sigma_c x the mean of the two.
     const ice_constants ice = model_ice();
     model_options o = cusp_options();
-    o.cusp_angle_from = cusp_angle_rule::fixed;
+    o.cusp_angle_rule = cusp_angle_rule_kind::fixed;
     o.cusp_angle = units::pi;
     module_context ctx;
     ctx.ice = ice;
@@ -261,7 +261,7 @@ TEST(CuspCycle, ASlidingContactBreaksAtOnceWithoutLoad) {
     // (mode crushing) and carries no load. At v_n = 0.1 m/s (18 deg) it loads as usual.
     const ice_constants ice = model_ice();
     model_options o = cusp_options();
-    o.cusp_angle_from = cusp_angle_rule::fixed;
+    o.cusp_angle_rule = cusp_angle_rule_kind::fixed;
     module_context ctx;
     ctx.ice = ice;
     ctx.options = &o;

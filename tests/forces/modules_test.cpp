@@ -138,7 +138,7 @@ TEST(Modules, BreakingIsTheTrapezoidOfTheEndLoadsResolvedAtTheMiddle) {
 
 TEST(Modules, ClearingOfCrushedIceIsTheSlidingEnergyPerArea) {
     context_fixture f(weak_crushing());
-    f.o.clearing_speed = clearing_velocity::local_normal;  // V = v_n = 1 m/s
+    f.o.clearing_velocity = clearing_velocity_kind::local_normal;  // V = v_n = 1 m/s
     const contact_set cs = one_piece(segment(60.0, 60.0), 0.0, 1.0);
     const ice_constants& ice = f.ctx.ice;
     const double psi = units::deg_to_rad(60.0), s = std::sin(psi), c = std::cos(psi);
@@ -186,14 +186,14 @@ TEST(Modules, BuoyancyIsTheStripPlusTheCoveredBottom) {
     EXPECT_NEAR(r.segments[0].normal_force, strip, 1e-12 * strip);
 
     // Lindqvist's speed factor 1 + 9.4 U / sqrt(g L) on the whole load (U = 1 m/s, L = 4 m).
-    f.o.buoyancy_speed = speed_factor::lindqvist;
+    f.o.buoyancy_speed_factor = speed_factor::lindqvist;
     const double k = 1.0 + 9.4 / std::sqrt(units::g * 4.0);
     const force_module_result fast = buoyancy(cs, f.ctx);
     EXPECT_NEAR(fast.total.X, k * X, 1e-12 * std::abs(k * X));
     EXPECT_NEAR(fast.total.N, k * N, 1e-12 * std::abs(k * N));
 
     // Coverage "full": the starboard half is covered whenever that side breaks ice.
-    f.o.buoyancy_speed = speed_factor::none;
+    f.o.buoyancy_speed_factor = speed_factor::none;
     f.o.coverage = coverage_rule::full;
     EXPECT_NEAR(buoyancy(cs, f.ctx).total.X, -strip - 2.0 * bottom, 1e-12 * strip);
 

@@ -8,6 +8,7 @@
 #include "ihi/ice.hpp"
 #include "ihi/lindqvist.hpp"
 #include "ihi/model.hpp"
+#include "ihi/options.hpp"
 #include "ihi/motion.hpp"
 #include "ihi/output_directory.hpp"
 #include "ihi/run.hpp"

@@ -22,7 +22,7 @@ enum class breaking_formula {
     kashtelyan_cusp,      ///< F1: cusp load C_f (theta/pi)^2 sigma_f h^2 over the cusp base, x duty factor
 };
 /// How the ice edge fails (docs/model.md §3.10).
-enum class breaking_process {
+enum class breaking_process_kind {
     /// The channel grows by the swept waterline; every contact carries the mean failure line load
     /// of §3.9 continuously (the IHI mean-load reading).
     mean_line_load,
@@ -32,7 +32,7 @@ enum class breaking_process {
     cusp_cycle,
 };
 /// Opening angle theta of the ice wedge at a cusp-cycle contact (docs/model.md §3.10).
-enum class cusp_angle_rule {
+enum class cusp_angle_rule_kind {
     local_edge,  ///< the share of the circle of radius R around the contact that is intact ice
     fixed,       ///< options.cusp_angle everywhere
 };
@@ -43,7 +43,7 @@ enum class speed_factor {
     lindqvist,  ///< breaking x (1 + 1.4 v_n / sqrt(g h)); buoyancy x (1 + 9.4 V / sqrt(g L))
 };
 /// Drag on the turning cusp (docs/model.md §4.1, eq 3-47).
-enum class turning_drag {
+enum class turning_drag_kind {
     moment_consistent,  ///< default: N_d from the drag moment about the hinge [D]
     literal_0_1675,     ///< thesis constant 0.1675 with G = 1/(cos psi - mu sin psi) [G]
 };
@@ -58,7 +58,7 @@ enum class coverage_rule {
     full,        ///< each bottom half fully covered whenever its side breaks any ice
 };
 /// Velocity used for the sliding/submergence kinetic energy (docs/model.md §4.2).
-enum class clearing_velocity {
+enum class clearing_velocity_kind {
     local_speed,   ///< default: the hull point's speed over the ice |v_P| (= V straight ahead, eq 3-51)
     local_normal,  ///< the segment's normal velocity into the ice v_n (docs/model.md §4.2 [G])
     ship_speed,    ///< the ship's speed over ground at the centre of mass
@@ -105,7 +105,7 @@ struct model_options {
     double breaking_factor = 1.0;         ///< kappa_b, calibration factor on breaking [-] ([G], 1)
     bool in_plane_correction = true;      ///< apply k_ip of §3.5
     double in_plane_eccentricity = 0.0;   ///< e / h, lever of the in-plane force above mid-plane [-]
-    speed_factor breaking_speed = speed_factor::none;
+    speed_factor breaking_speed_factor = speed_factor::none;
     double cusp_coefficient = 3.32;       ///< C_f of Kashtelyan's cusp load [-] (verify)
     double cusp_angle = 1.5707963267948966;  ///< cusp opening angle theta [rad] (90 deg, [G])
     double cusp_duty_factor = 0.0;        ///< kappa of the cusp variant; 0 = delta_f/(3R) (§3.9)
@@ -117,8 +117,8 @@ struct model_options {
 
 
     // --- the cusp cycle (breaking_process = cusp_cycle; docs/model.md §3.10)
-    breaking_process process = breaking_process::mean_line_load;
-    cusp_angle_rule cusp_angle_from = cusp_angle_rule::local_edge;
+    breaking_process_kind breaking_process = breaking_process_kind::mean_line_load;
+    cusp_angle_rule_kind cusp_angle_rule = cusp_angle_rule_kind::local_edge;
     double cusp_angle_min = 0.4712388980384690;  ///< theta clipped to [min, max] [rad] (0.15 pi)
     double cusp_angle_max = 3.9269908169872414;  ///< (1.25 pi) [rad]
     /// Contact zones (connected waterline stretches in intact ice) are cut into contacts of at
@@ -139,16 +139,16 @@ struct model_options {
     double cusp_clearing_advance = 1.0;
 
     // --- clearing (docs/model.md §4)
-    turning_drag turning = turning_drag::moment_consistent;
+    turning_drag_kind turning_drag = turning_drag_kind::moment_consistent;
     double drag_coefficient = 1.0;        ///< C_d of the turning cusp, after Kotras et al. (1983) [-]
     double added_mass_factor = 1.0;       ///< k_am on Blevins plate added mass [-] ([G], 0.5..1)
-    clearing_velocity clearing_speed = clearing_velocity::local_speed;
+    clearing_velocity_kind clearing_velocity = clearing_velocity_kind::local_speed;
     double_counting_rule double_counting = double_counting_rule::drop_turning_buoyancy;
 
     // --- buoyancy (docs/model.md §5)
     coverage_rule coverage = coverage_rule::flux_ratio;
     double bottom_length_fraction = 0.7;  ///< bottom covered from the leading end to this x L [-]
-    speed_factor buoyancy_speed = speed_factor::none;
+    speed_factor buoyancy_speed_factor = speed_factor::none;
 
     // --- numerics
     int segments_per_side = 60;           ///< waterline segments per side after resampling
@@ -223,6 +223,9 @@ struct hull_segment {
 };
 
 class model;
+namespace detail {
+struct model_constants;  // libihi/src/model_constants.hpp
+}
 /// Validates `def` (throws ihi::error{errc::invalid_input}), completes the derived values (ice
 /// preset and properties, scale-dependent options) and builds the model: the only way to get one.
 std::shared_ptr<const model> make_model(model_def def);
@@ -250,6 +253,8 @@ public:
     double stern_psi() const noexcept { return stern_psi_; }  ///< psi at the transom centre [rad]
     /// The free-manoeuvre dynamics, or null if the model has none.
     const ship_dynamics* dynamics() const noexcept { return dynamics_.get(); }
+    /// What the step pipeline derives from the model, computed once (internal).
+    const detail::model_constants& constants() const noexcept { return *constants_; }
 
     /// Only make_model() can build a model (it validates and completes the definition first):
     /// the key's constructor is private to it.
@@ -267,6 +272,7 @@ private:
     double channel_update_distance_ = 0.0;
     double stem_psi_ = 0.0, stern_psi_ = 0.0;
     std::shared_ptr<const ship_dynamics> dynamics_;
+    std::shared_ptr<const detail::model_constants> constants_;
 };
 
 /// Validates `def` (throws ihi::error{errc::invalid_input}) and builds the model.

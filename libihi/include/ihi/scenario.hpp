@@ -58,7 +58,7 @@ scenario load_scenario(const std::string& path);
 bool is_host_only(const scenario& s) noexcept;
 
 /// The keys of an [options] table given as TOML text (e.g. "segments_per_side = 90"), checked as
-/// the scenario reader checks them; errors read `SOURCE:LINE:COL: options.KEY: problem (allowed: ...)`.
+/// the scenario reader checks them (or an [options] table of them, as options_toml() writes); errors read `SOURCE:LINE:COL: options.KEY: problem (allowed: ...)`.
 model_options read_options_text(const std::string& text, const std::string& source_name = "options");
 
 /// Loads a scenario file with some keys replaced first: `overrides` are (dotted key, TOML value

@@ -2,14 +2,12 @@
 // turning circle with a rudder step, zig-zag with rudder reversal at the heading check angle).
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "ihi/dynamics.hpp"
 #include "ihi/error.hpp"
 #include "ihi/units.hpp"
-#include "io/numeric_csv.hpp"
 
 namespace ihi {
 namespace {
@@ -129,31 +127,6 @@ std::shared_ptr<const control_law> make_control_table(std::vector<double> t, std
         check_rate(rows[i].propeller_rate);
     }
     return std::make_shared<table>(std::move(t), std::move(rows));
-}
-
-std::shared_ptr<const control_law> load_control_table(const std::string& path) {
-    double ka = 1.0, kn = 1.0;
-    const io::numeric_csv csv = io::read_numeric_csv(path, 3, "t_s,rudder_deg,rpm", [&](const std::string& line) {
-        std::vector<std::string> head;
-        std::stringstream ss(line);
-        std::string c;
-        while (std::getline(ss, c, ',')) head.push_back(c);
-        const bool ok = head.size() == 3 && head[0] == "t_s" && (head[1] == "rudder_deg" || head[1] == "rudder_rad") &&
-                        (head[2] == "rpm" || head[2] == "rps");
-        if (!ok) io::csv_fail(path, 1, fmt::format("header '{}' (allowed: t_s,rudder_deg|rudder_rad,rpm|rps)", line));
-        ka = head[1] == "rudder_deg" ? units::pi / 180.0 : 1.0;
-        kn = head[2] == "rpm" ? 1.0 / 60.0 : 1.0;
-    });
-    std::vector<double> t;
-    std::vector<controls> rows;
-    for (std::size_t i = 0; i < csv.rows.size(); ++i) {
-        const auto& v = csv.rows[i];
-        if (std::abs(v[1] * ka) > units::pi / 2)
-            io::csv_fail(path, csv.lines[i], fmt::format("column 2: {:g} is out of range (allowed: [-90, 90] deg)", v[1]));
-        t.push_back(v[0]);
-        rows.push_back({v[1] * ka, v[2] * kn});
-    }
-    return make_control_table(std::move(t), std::move(rows));
 }
 
 }  // namespace ihi

@@ -77,7 +77,7 @@ breaking_density breaking_line_load(const ice_constants& ice, const model_option
         out.mode = failure_mode::crushing;
     }
     double factor = o.breaking_factor;
-    if (o.breaking_speed == speed_factor::lindqvist) factor *= 1.0 + 1.4 * k.vn / ice.sqrt_gh;
+    if (o.breaking_speed_factor == speed_factor::lindqvist) factor *= 1.0 + 1.4 * k.vn / ice.sqrt_gh;
     out.n *= factor;
     return out;
 }

@@ -82,7 +82,7 @@ force_module_result buoyancy(const contact_set& cs, const module_context& ctx) {
         if (sc.length > 0.0) r.total += out.load;
     }
     if (o.buoyancy) add_bottom_friction(ctx, cs.nu, flux, r.total);
-    if (o.buoyancy && o.buoyancy_speed == speed_factor::lindqvist) {
+    if (o.buoyancy && o.buoyancy_speed_factor == speed_factor::lindqvist) {
         // Lindqvist's (1989) speed factor on the whole buoyancy load (docs/model.md §4.4).
         const double k = 1.0 + 9.4 * cs.ship_speed / std::sqrt(units::g * ctx.hull_length);
         r.total = {r.total.X * k, r.total.Y * k, r.total.N * k};

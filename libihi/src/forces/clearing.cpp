@@ -49,7 +49,7 @@ double clearing_line_load(const ice_constants& ice, const model_options& o, cons
     if (mode == failure_mode::bending) {
         // Integral of the front-edge speed squared over the rotation: v_n^2 sin^2 psi tan psi.
         const double v2_int = k.vn * k.vn * s * s * std::tan(psi);
-        if (o.turning == turning_drag::moment_consistent) {
+        if (o.turning_drag == turning_drag_kind::moment_consistent) {
             // Work of M_d = rho_w C_d V^2 W D^2 / 8 over the rotation, per piece area W D.
             f_turn = ice.rho_w * o.drag_coefficient * D * v2_int / 8.0;
         } else {
@@ -65,8 +65,8 @@ double clearing_line_load(const ice_constants& ice, const model_options& o, cons
 
     // Sliding and submergence (eqs 3-51..3-57): kinetic energy with Blevins added mass,
     // per unit area of broken ice; D'_z = D cos psi, D'_x = D sin psi.
-    const double V = o.clearing_speed == clearing_velocity::local_speed    ? std::hypot(k.vn, k.vtau)
-                     : o.clearing_speed == clearing_velocity::local_normal ? k.vn
+    const double V = o.clearing_velocity == clearing_velocity_kind::local_speed    ? std::hypot(k.vn, k.vtau)
+                     : o.clearing_velocity == clearing_velocity_kind::local_normal ? k.vn
                                                                            : std::abs(ship_speed);
     const double cm_base = o.added_mass_factor * units::pi * ice.rho_w * D / (4.0 * ice.rho_i * ice.h);
     const double Cmz = cm_base * c * c;

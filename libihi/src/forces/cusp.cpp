@@ -170,7 +170,7 @@ force_module_result breaking_cusp(const contact_set& cs, const std::vector<cusp_
         const cusp_contact& c = contacts[n];
         const double R = breaking_length(ctx.ice, o, c.k.vn);
         double theta = o.cusp_angle;
-        if (o.cusp_angle_from == cusp_angle_rule::local_edge && ice_share)
+        if (o.cusp_angle_rule == cusp_angle_rule_kind::local_edge && ice_share)
             theta = std::clamp(2.0 * units::pi * ice_share(c.at, R), o.cusp_angle_min, o.cusp_angle_max);
         const cusp_strength st = cusp_failure_load(ctx.ice, o, c.k, theta);
         double a_now = 0.0, a_before = 0.0;
@@ -283,7 +283,7 @@ generalized_force buoyancy_pieces(const std::vector<broken_piece>& pieces, doubl
         flux[b.at.y >= 0.0 ? 1 : 0] += b.area / (b.press_until - b.born);
     }
     add_bottom_friction(ctx, nu, flux, total);
-    if (o.buoyancy_speed == speed_factor::lindqvist) {
+    if (o.buoyancy_speed_factor == speed_factor::lindqvist) {
         const double k = 1.0 + 9.4 * ship_speed / std::sqrt(units::g * ctx.hull_length);
         total = {total.X * k, total.Y * k, total.N * k};
     }

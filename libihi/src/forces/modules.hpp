@@ -56,7 +56,7 @@ breaking_density breaking_line_load(const ice_constants& ice, const model_option
 /// Clearing (docs/model.md §4): normal force per unit contact length on the hull face [N/m] from
 /// turning the broken cusp (bending mode only; §4.1) and from sliding / submerging the pieces
 /// along the hull with Blevins added mass (§4.2, §4.3). `ship_speed` [m/s] is used when
-/// o.clearing_speed == ship_speed. `floors` (optional) counts the evaluations where the literal
+/// o.clearing_velocity == ship_speed. `floors` (optional) counts the evaluations where the literal
 /// turning drag floored cos psi - mu sin psi at 1e-6 (warning::turning_angle_floor).
 double clearing_line_load(const ice_constants& ice, const model_options& o, const point_kinematics& k,
                           failure_mode mode, double ship_speed, std::int64_t* floors = nullptr) noexcept;

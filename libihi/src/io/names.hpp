@@ -16,13 +16,13 @@ inline const choice_list<breaking_formula>& breaking_formula_names() {
                                                  {"kashtelyan_cusp", breaking_formula::kashtelyan_cusp}};
     return v;
 }
-inline const choice_list<breaking_process>& breaking_process_names() {
-    static const choice_list<breaking_process> v{{"mean_line_load", breaking_process::mean_line_load},
-                                                 {"cusp_cycle", breaking_process::cusp_cycle}};
+inline const choice_list<breaking_process_kind>& breaking_process_names() {
+    static const choice_list<breaking_process_kind> v{{"mean_line_load", breaking_process_kind::mean_line_load},
+                                                 {"cusp_cycle", breaking_process_kind::cusp_cycle}};
     return v;
 }
-inline const choice_list<cusp_angle_rule>& cusp_angle_rule_names() {
-    static const choice_list<cusp_angle_rule> v{{"local_edge", cusp_angle_rule::local_edge}, {"fixed", cusp_angle_rule::fixed}};
+inline const choice_list<cusp_angle_rule_kind>& cusp_angle_rule_names() {
+    static const choice_list<cusp_angle_rule_kind> v{{"local_edge", cusp_angle_rule_kind::local_edge}, {"fixed", cusp_angle_rule_kind::fixed}};
     return v;
 }
 inline const choice_list<ice_preset>& ice_preset_names() {
@@ -33,9 +33,9 @@ inline const choice_list<speed_factor>& speed_factor_names() {
     static const choice_list<speed_factor> v{{"none", speed_factor::none}, {"lindqvist", speed_factor::lindqvist}};
     return v;
 }
-inline const choice_list<turning_drag>& turning_drag_names() {
-    static const choice_list<turning_drag> v{{"moment_consistent", turning_drag::moment_consistent},
-                                             {"literal_0_1675", turning_drag::literal_0_1675}};
+inline const choice_list<turning_drag_kind>& turning_drag_names() {
+    static const choice_list<turning_drag_kind> v{{"moment_consistent", turning_drag_kind::moment_consistent},
+                                             {"literal_0_1675", turning_drag_kind::literal_0_1675}};
     return v;
 }
 inline const choice_list<double_counting_rule>& double_counting_names() {
@@ -47,10 +47,10 @@ inline const choice_list<coverage_rule>& coverage_names() {
     static const choice_list<coverage_rule> v{{"flux_ratio", coverage_rule::flux_ratio}, {"full", coverage_rule::full}};
     return v;
 }
-inline const choice_list<clearing_velocity>& clearing_velocity_names() {
-    static const choice_list<clearing_velocity> v{{"local_speed", clearing_velocity::local_speed},
-                                                  {"local_normal", clearing_velocity::local_normal},
-                                                  {"ship_speed", clearing_velocity::ship_speed}};
+inline const choice_list<clearing_velocity_kind>& clearing_velocity_names() {
+    static const choice_list<clearing_velocity_kind> v{{"local_speed", clearing_velocity_kind::local_speed},
+                                                  {"local_normal", clearing_velocity_kind::local_normal},
+                                                  {"ship_speed", clearing_velocity_kind::ship_speed}};
     return v;
 }
 inline const choice_list<absorb_region>& absorb_region_names() {

@@ -15,6 +15,7 @@
 #include "ihi/units.hpp"
 #include "ihi/version.hpp"
 #include "io/names.hpp"
+#include "ihi/options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -470,51 +471,20 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                 {"friction", ice.friction},
                 {"characteristic_length_m", characteristic_length(ice)},
                 {"croasdale_line_load_Npm", croasdale_line_load(ice)}};
-    j["options"] = {{"breaking", o.breaking},
-                    {"clearing", o.clearing},
-                    {"buoyancy", o.buoyancy},
-                    {"breaking_process", io::name_of(io::breaking_process_names(), o.process)},
-                    {"cusp_angle_rule", io::name_of(io::cusp_angle_rule_names(), o.cusp_angle_from)},
-                    {"cusp_angle_min_deg", units::rad_to_deg(o.cusp_angle_min)},
-                    {"cusp_angle_max_deg", units::rad_to_deg(o.cusp_angle_max)},
-                    {"cusp_zone_length", o.cusp_zone_length},
-                    {"cusp_arc_vertices", o.cusp_arc_vertices},
-                    {"cusp_scatter", o.cusp_scatter},
-                    {"cusp_seed", o.cusp_seed},
-                    {"cusp_clearing_advance", o.cusp_clearing_advance},
-                    {"cusp_sliding_angle_deg", units::rad_to_deg(o.cusp_sliding_angle)},
-                    {"cusp_coefficient", o.cusp_coefficient},
-                    {"cusp_angle_deg", units::rad_to_deg(o.cusp_angle)},
-                    {"cusp_duty_factor", o.cusp_duty_factor},
-                    {"min_breaking_length_factor", o.min_breaking_length_factor},
-                    {"breaking_model", io::name_of(io::breaking_formula_names(), o.breaking_model)},
-                    {"breaking_factor", o.breaking_factor},
-                    {"in_plane_correction", o.in_plane_correction},
-                    {"in_plane_eccentricity", o.in_plane_eccentricity},
-                    {"breaking_speed_factor", io::name_of(io::speed_factor_names(), o.breaking_speed)},
-                    {"breaking_length_coeff", o.breaking_length_coeff},
-                    {"breaking_length_speed_coeff_spm", o.breaking_length_speed_coeff},
-                    {"turning_drag", io::name_of(io::turning_drag_names(), o.turning)},
-                    {"drag_coefficient", o.drag_coefficient},
-                    {"added_mass_factor", o.added_mass_factor},
-                    {"clearing_velocity", io::name_of(io::clearing_velocity_names(), o.clearing_speed)},
-                    {"double_counting", io::name_of(io::double_counting_names(), o.double_counting)},
-                    {"coverage", io::name_of(io::coverage_names(), o.coverage)},
-                    {"bottom_length_fraction", o.bottom_length_fraction},
-                    {"buoyancy_speed_factor", io::name_of(io::speed_factor_names(), o.buoyancy_speed)},
-                    {"segments_per_side", o.segments_per_side},
-                    {"mean_segment_length_m", m.mean_segment_length()},
-                    {"channel_update_distance", o.channel_update_distance},
-                    {"channel_update_min_distance", o.channel_update_min_distance},
-                    {"channel_update_distance_m", m.channel_update_distance()},
-                    {"contact_tolerance", o.contact_tolerance},
-                    {"channel_simplify", o.channel_simplify},
-                    {"channel_tile", o.channel_tile},
-                    {"channel_absorb", io::name_of(io::absorb_region_names(), o.channel_absorb)},
-                    {"absorb_tolerance", o.absorb_tolerance},
-                    {"reentry_dilation", o.reentry_dilation},
-                    {"channel_union", io::name_of(io::channel_boolean_names(), o.channel_union)},
-                    {"free_ice_coupling", io::name_of(io::ice_coupling_names(), o.free_ice_coupling)}};
+    // The [options] table of the run, key for key as a scenario takes it (ihi/options.hpp).
+    nlohmann::json opts = nlohmann::json::object();
+    for (const option_info& d : model_option_table()) {
+        const double v = d.file_value(o);
+        switch (d.kind) {
+            case option_kind::flag: opts[d.key] = v != 0.0; break;
+            case option_kind::integer: opts[d.key] = static_cast<long long>(v); break;
+            case option_kind::choice: opts[d.key] = d.choices.at(static_cast<std::size_t>(v)); break;
+            case option_kind::number:
+            case option_kind::angle: opts[d.file_key()] = v; break;
+        }
+    }
+    j["options"] = std::move(opts);
+    j["numerics"] = {{"mean_segment_length_m", m.mean_segment_length()}, {"channel_update_distance_m", m.channel_update_distance()}};
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [k, v] : manoeuvre_parameters(s)) params[k] = v;
     j["scenario"]["manoeuvre_parameters"] = params;

@@ -8,6 +8,7 @@
 #include "io/names.hpp"
 #include "io/toml_reader.hpp"
 #include "ihi/error.hpp"
+#include "ihi/options.hpp"
 #include "ihi/scenario.hpp"
 #include "ihi/units.hpp"
 
@@ -21,56 +22,30 @@ void read_choice(io::table_reader& t, const char* key, const io::choice_list<E>&
     if (auto v = t.optional_choice(key, io::names(list))) target = io::value_of(list, *v);
 }
 
+// [options]: every key of the table of options (ihi/options.hpp), with its range.
 void read_options(io::table_reader& t, model_options& o) {
-    auto flag = [&](const char* key, bool& v) {
-        if (auto b = t.optional_bool(key)) v = *b;
-    };
-    auto number = [&](const char* key, io::range r, double& v) {
-        if (auto x = t.optional_number(key, r)) v = *x;
-    };
-    flag("breaking", o.breaking);
-    flag("clearing", o.clearing);
-    flag("buoyancy", o.buoyancy);
-    read_choice(t, "breaking_model", io::breaking_formula_names(), o.breaking_model);
-    number("breaking_factor", {0.0, 100.0}, o.breaking_factor);
-    flag("in_plane_correction", o.in_plane_correction);
-    number("in_plane_eccentricity", {0.0, 0.5}, o.in_plane_eccentricity);
-    read_choice(t, "breaking_speed_factor", io::speed_factor_names(), o.breaking_speed);
-    number("cusp_coefficient", {0.0, 100.0, true}, o.cusp_coefficient);
-    if (auto a = t.optional_angle("cusp_angle", {1.0, 180.0})) o.cusp_angle = *a;
-    number("cusp_duty_factor", {0.0, 1.0}, o.cusp_duty_factor);
-    number("breaking_length_coeff", {1e-3, 10.0}, o.breaking_length_coeff);
-    number("breaking_length_speed_coeff", {-100.0, 100.0}, o.breaking_length_speed_coeff);
-    number("min_breaking_length_factor", {1e-3, 1.0}, o.min_breaking_length_factor);
-    read_choice(t, "breaking_process", io::breaking_process_names(), o.process);
-    read_choice(t, "cusp_angle_rule", io::cusp_angle_rule_names(), o.cusp_angle_from);
-    if (auto a = t.optional_angle("cusp_angle_min", {1.0, 360.0})) o.cusp_angle_min = *a;
-    if (auto a = t.optional_angle("cusp_angle_max", {1.0, 360.0})) o.cusp_angle_max = *a;
-    number("cusp_zone_length", {0.1, 10.0}, o.cusp_zone_length);
-    if (auto n = t.optional_integer("cusp_arc_vertices", 8, 64)) o.cusp_arc_vertices = static_cast<int>(*n);
-    number("cusp_scatter", {0.0, 0.45}, o.cusp_scatter);
-    if (auto n = t.optional_integer("cusp_seed", 0, 4294967295LL)) o.cusp_seed = static_cast<unsigned>(*n);
-    number("cusp_clearing_advance", {0.01, 10.0}, o.cusp_clearing_advance);
-    if (auto a = t.optional_angle("cusp_sliding_angle", {0.0, 45.0})) o.cusp_sliding_angle = *a;
-    read_choice(t, "turning_drag", io::turning_drag_names(), o.turning);
-    number("drag_coefficient", {0.0, 10.0}, o.drag_coefficient);
-    number("added_mass_factor", {0.0, 2.0}, o.added_mass_factor);
-    read_choice(t, "clearing_velocity", io::clearing_velocity_names(), o.clearing_speed);
-    read_choice(t, "double_counting", io::double_counting_names(), o.double_counting);
-    read_choice(t, "coverage", io::coverage_names(), o.coverage);
-    number("bottom_length_fraction", {0.0, 1.0}, o.bottom_length_fraction);
-    read_choice(t, "buoyancy_speed_factor", io::speed_factor_names(), o.buoyancy_speed);
-    if (auto n = t.optional_integer("segments_per_side", 4, 4000)) o.segments_per_side = static_cast<int>(*n);
-    number("channel_update_distance", {0.0, 10.0}, o.channel_update_distance);
-    number("channel_update_min_distance", {0.0, 0.1}, o.channel_update_min_distance);
-    number("contact_tolerance", {1e-9, 0.1}, o.contact_tolerance);
-    number("channel_simplify", {0.0, 1.0}, o.channel_simplify);
-    number("channel_tile", {0.0, 100.0}, o.channel_tile);
-    read_choice(t, "channel_absorb", io::absorb_region_names(), o.channel_absorb);
-    number("absorb_tolerance", {0.0, 1.0}, o.absorb_tolerance);
-    number("reentry_dilation", {0.0, 0.1}, o.reentry_dilation);
-    read_choice(t, "channel_union", io::channel_boolean_names(), o.channel_union);
-    read_choice(t, "free_ice_coupling", io::ice_coupling_names(), o.free_ice_coupling);
+    for (const option_info& d : model_option_table()) {
+        const io::range r{d.lo, d.hi, d.lo_open, d.hi_open};
+        switch (d.kind) {
+            case option_kind::flag:
+                if (auto b = t.optional_bool(d.key)) d.set(o, *b ? 1.0 : 0.0);
+                break;
+            case option_kind::number:
+                if (auto x = t.optional_number(d.key, r)) d.set(o, *x);
+                break;
+            case option_kind::angle:
+                if (auto a = t.optional_angle(d.key, r)) d.set(o, *a);
+                break;
+            case option_kind::integer:
+                if (auto n = t.optional_integer(d.key, static_cast<long long>(d.lo), static_cast<long long>(d.hi)))
+                    d.set(o, static_cast<double>(*n));
+                break;
+            case option_kind::choice:
+                if (auto c = t.optional_choice(d.key, d.choices))
+                    d.set(o, static_cast<double>(std::find(d.choices.begin(), d.choices.end(), *c) - d.choices.begin()));
+                break;
+        }
+    }
     t.finish();
 }
 
@@ -401,6 +376,13 @@ model_options read_options_text(const std::string& text, const std::string& sour
         at.column = static_cast<int>(b.column);
         at.problem = fmt::format("syntax: {}", e.description());
         throw error(errc::invalid_input, fmt::format("{}:{}:{}: {}", source_name, b.line, b.column, at.problem), at);
+    }
+    // The keys themselves, or an [options] table holding them (as options_toml() writes it).
+    if (root.size() == 1 && root.get_as<toml::table>("options")) {
+        io::table_reader t(*root.get_as<toml::table>("options"), source_name, "options");
+        model_options o;
+        read_options(t, o);
+        return o;
     }
     io::table_reader t(root, source_name, "options");
     model_options o;

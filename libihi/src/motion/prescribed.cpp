@@ -1,14 +1,11 @@
 // Prescribed manoeuvres (docs/model.md §7.1): pure functions of time, analytic where possible.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "ihi/error.hpp"
 #include "ihi/motion.hpp"
-#include "io/numeric_csv.hpp"
 #include "ihi/units.hpp"
 #include "vec.hpp"
 
@@ -505,40 +502,6 @@ std::shared_ptr<const motion> make_velocity_table(std::vector<double> t, std::ve
 
 std::shared_ptr<const motion> make_sequence(std::vector<motion_leg> legs, pose start) {
     return std::make_shared<sequence>(std::move(legs), start, "sequence");
-}
-
-std::shared_ptr<const motion> load_motion_table(const std::string& path, pose start) {
-    auto fail = [&](int ln, const std::string& what) { io::csv_fail(path, ln, what); };
-    bool poses = false;
-    double ang = 1.0;
-    const io::numeric_csv csv = io::read_numeric_csv(path, 4, "t_s,x_m,y_m,psi_rad or t_s,u_mps,v_mps,r_radps", [&](const std::string& line) {
-        if (line == "t_s,x_m,y_m,psi_rad") poses = true;
-        else if (line == "t_s,x_m,y_m,psi_deg") { poses = true; ang = units::pi / 180.0; }
-        else if (line == "t_s,u_mps,v_mps,r_radps") poses = false;
-        else if (line == "t_s,u_mps,v_mps,r_degps") ang = units::pi / 180.0;
-        else fail(1, "header '" + line + "' (allowed: t_s,x_m,y_m,psi_rad | t_s,x_m,y_m,psi_deg | t_s,u_mps,v_mps,r_radps | t_s,u_mps,v_mps,r_degps)");
-    });
-    std::vector<double> t;
-    std::vector<pose> q;
-    std::vector<twist> nu;
-    for (const auto& v : csv.rows) {
-        t.push_back(v[0]);
-        if (poses) q.push_back({v[1], v[2], v[3] * ang});
-        else nu.push_back({v[1], v[2], v[3] * ang});
-    }
-    try {
-        if (poses) {
-            std::vector<pose> moved;
-            for (const auto& p : q) moved.push_back(compose(start, p));
-            return make_pose_table(std::move(t), std::move(moved));
-        }
-        return make_velocity_table(std::move(t), std::move(nu), start);
-    } catch (const error& e) {
-        // A row of the table (error field `row`) is reported at its line of the file.
-        if (e.row() > 0 && static_cast<std::size_t>(e.row()) <= csv.lines.size())
-            fail(csv.lines[static_cast<std::size_t>(e.row() - 1)], e.problem());
-        throw;
-    }
 }
 
 }  // namespace ihi

@@ -1,0 +1,81 @@
+// The CSV tables of motions and controls (README.md "Manoeuvres", "Free manoeuvres"): files and
+// units are read here; the laws they define are motion/ and dynamics/ (SI only).
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "ihi/dynamics.hpp"
+#include "ihi/error.hpp"
+#include "ihi/motion.hpp"
+#include "ihi/units.hpp"
+#include "io/numeric_csv.hpp"
+#include "vec.hpp"
+
+namespace ihi {
+
+std::shared_ptr<const motion> load_motion_table(const std::string& path, pose start) {
+    auto fail = [&](int ln, const std::string& what) { io::csv_fail(path, ln, what); };
+    bool poses = false;
+    double ang = 1.0;
+    const io::numeric_csv csv = io::read_numeric_csv(path, 4, "t_s,x_m,y_m,psi_rad or t_s,u_mps,v_mps,r_radps", [&](const std::string& line) {
+        if (line == "t_s,x_m,y_m,psi_rad") poses = true;
+        else if (line == "t_s,x_m,y_m,psi_deg") { poses = true; ang = units::pi / 180.0; }
+        else if (line == "t_s,u_mps,v_mps,r_radps") poses = false;
+        else if (line == "t_s,u_mps,v_mps,r_degps") ang = units::pi / 180.0;
+        else fail(1, "header '" + line + "' (allowed: t_s,x_m,y_m,psi_rad | t_s,x_m,y_m,psi_deg | t_s,u_mps,v_mps,r_radps | t_s,u_mps,v_mps,r_degps)");
+    });
+    std::vector<double> t;
+    std::vector<pose> q;
+    std::vector<twist> nu;
+    for (const auto& v : csv.rows) {
+        t.push_back(v[0]);
+        if (poses) q.push_back({v[1], v[2], v[3] * ang});
+        else nu.push_back({v[1], v[2], v[3] * ang});
+    }
+    try {
+        if (poses) {
+            std::vector<pose> moved;
+            for (const auto& p : q) {
+                const vec2 at = vec::to_earth(start, {p.x, p.y});  // p in the frame of the start pose
+                moved.push_back({at.x, at.y, start.psi + p.psi});
+            }
+            return make_pose_table(std::move(t), std::move(moved));
+        }
+        return make_velocity_table(std::move(t), std::move(nu), start);
+    } catch (const error& e) {
+        // A row of the table (error field `row`) is reported at its line of the file.
+        if (e.row() > 0 && static_cast<std::size_t>(e.row()) <= csv.lines.size())
+            fail(csv.lines[static_cast<std::size_t>(e.row() - 1)], e.problem());
+        throw;
+    }
+}
+
+std::shared_ptr<const control_law> load_control_table(const std::string& path) {
+    double ka = 1.0, kn = 1.0;
+    const io::numeric_csv csv = io::read_numeric_csv(path, 3, "t_s,rudder_deg,rpm", [&](const std::string& line) {
+        std::vector<std::string> head;
+        std::stringstream ss(line);
+        std::string c;
+        while (std::getline(ss, c, ',')) head.push_back(c);
+        const bool ok = head.size() == 3 && head[0] == "t_s" && (head[1] == "rudder_deg" || head[1] == "rudder_rad") &&
+                        (head[2] == "rpm" || head[2] == "rps");
+        if (!ok) io::csv_fail(path, 1, fmt::format("header '{}' (allowed: t_s,rudder_deg|rudder_rad,rpm|rps)", line));
+        ka = head[1] == "rudder_deg" ? units::pi / 180.0 : 1.0;
+        kn = head[2] == "rpm" ? 1.0 / 60.0 : 1.0;
+    });
+    std::vector<double> t;
+    std::vector<controls> rows;
+    for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+        const auto& v = csv.rows[i];
+        if (std::abs(v[1] * ka) > units::pi / 2)
+            io::csv_fail(path, csv.lines[i], fmt::format("column 2: {:g} is out of range (allowed: [-90, 90] deg)", v[1]));
+        t.push_back(v[0]);
+        rows.push_back({v[1] * ka, v[2] * kn});
+    }
+    return make_control_table(std::move(t), std::move(rows));
+}
+
+}  // namespace ihi
