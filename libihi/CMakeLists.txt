@@ -30,6 +30,7 @@ add_library(ihi STATIC
   src/hull_import.cpp
   src/hull_surface.cpp
   src/ice.cpp
+  src/ice_drift.cpp
   src/model.cpp
   src/options.cpp
   src/simulation.cpp

@@ -541,6 +541,12 @@ PYBIND11_MODULE(_ihi, m) {
         .def("set_ice", &ihi::simulation::set_ice, "ice"_a,
              "The ice of the next steps (derived values completed for the model's hull; bit-identical to a run in that ice).")
         .def_property_readonly("ice", [](const ihi::simulation& sim) { return sim.ice(); }, "the ice of the next step")
+        .def("set_ice_drift", &ihi::simulation::set_ice_drift, "vx"_a, "vy"_a,
+             "From the next step on the ice drifts at (vx, vy) [m/s], earth frame (the channel moves with it).")
+        .def_property_readonly("ice_drift", [](const ihi::simulation& sim) { const auto v = sim.ice_drift(); return std::make_pair(v.x, v.y); },
+                               "the ice's drift velocity (vx, vy) [m/s], earth frame")
+        .def_property_readonly("ice_drift_offset", [](const ihi::simulation& sim) { const auto d = sim.ice_drift_offset(); return std::make_pair(d.x, d.y); },
+                               "how far the ice has moved since t = 0 (dx, dy) [m], earth frame")
         .def("set_controls", [](ihi::simulation& sim, double rudder, double propeller_rate) { sim.set_controls({rudder, propeller_rate}); },
              "rudder"_a, "propeller_rate"_a, "Mode 3 without a control law: rudder [rad] and propeller rate [1/s] orders.")
         .def_property_readonly("state", [](const ihi::simulation& sim) { return sim.state(); }, "the ShipState (pose and body velocities)")

@@ -58,12 +58,15 @@ ihi_add_test_executable(ihi_integration_tests integration
   scaling_test.cpp
   convergence_test.cpp
   cusp_cycle_run_test.cpp
+  ice_field_test.cpp
+  dynamics/free_manoeuvre_test.cpp
   manoeuvre_runs_test.cpp
   cli_test.cpp
   faults_test.cpp
   hull_import_run_test.cpp
   io/run_directory_test.cpp
   io/options_table_test.cpp
+  io/sweep_run_test.cpp
   # The C ABI compiled in, so that a test reaches the same library copy as its fault hook.
   ${PROJECT_SOURCE_DIR}/libihi/src/c_api.cpp
 )

@@ -260,6 +260,14 @@ int main(void) {
         CHECK(ihi_sim_set_ship_state(h2, &h0) == IHI_OK && ihi_sim_step(h2, 1) == IHI_OK);
         CHECK(ihi_sim_get_loads(h1, &g1) == IHI_OK && ihi_sim_get_loads(h2, &g2) == IHI_OK);
         CHECK(g2.X_breaking < g1.X_breaking); /* thicker ice breaks harder at once */
+        /* drifting ice (C API 6): the ice keeps its place and moves on at the set velocity */
+        double dvx = 1.0, dvy = 1.0, ddx = 1.0, ddy = 1.0;
+        CHECK(ihi_sim_get_ice_drift(h1, &dvx, &dvy, &ddx, &ddy) == IHI_OK && dvx == 0.0 && dvy == 0.0 && ddx == 0.0 && ddy == 0.0);
+        CHECK(ihi_sim_set_ice_drift(h1, -0.1, 0.0) == IHI_OK);
+        CHECK(ihi_sim_set_ship_state(h1, &h0) == IHI_OK && ihi_sim_step(h1, 10) == IHI_OK);
+        CHECK(ihi_sim_get_ice_drift(h1, &dvx, NULL, &ddx, NULL) == IHI_OK && dvx == -0.1 && fabs(ddx - (-0.1 * 10 * 0.01)) < 1e-12);
+        CHECK(ihi_sim_set_ice_drift(h1, HUGE_VAL, 0.0) == IHI_ERR_INVALID_INPUT);
+        CHECK(strstr(ihi_last_error_message(), "ihi_sim_set_ice_drift") != NULL);
         /* the channel near the ship, for drawing */
         size_t np = 0, nr = 0;
         CHECK(ihi_sim_get_channel(h1, h0.x, h0.y, 3.0, NULL, 0, NULL, 0, &np, &nr) == IHI_OK);

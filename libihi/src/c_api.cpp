@@ -373,6 +373,26 @@ ihi_status ihi_sim_set_ice(ihi_sim* sim, const ihi_ice* ice) {
     });
 }
 
+ihi_status ihi_sim_set_ice_drift(ihi_sim* sim, double vx, double vy) {
+    return guard(__func__, [&]() -> ihi_status {
+        IHI_CHECK_ARG(sim, "null argument");
+        sim->sim->set_ice_drift(vx, vy);
+        return ok();
+    });
+}
+
+ihi_status ihi_sim_get_ice_drift(const ihi_sim* sim, double* vx, double* vy, double* dx, double* dy) {
+    return guard(__func__, [&]() -> ihi_status {
+        IHI_CHECK_ARG(sim, "null argument");
+        const ihi::vec2 v = sim->sim->ice_drift(), d = sim->sim->ice_drift_offset();
+        if (vx) *vx = v.x;
+        if (vy) *vy = v.y;
+        if (dx) *dx = d.x;
+        if (dy) *dy = d.y;
+        return ok();
+    });
+}
+
 ihi_status ihi_sim_get_ice(const ihi_sim* sim, ihi_ice* ice) {
     return guard(__func__, [&]() -> ihi_status {
         IHI_CHECK_ARG(sim && ice, "null argument");

@@ -131,6 +131,7 @@ model_constants make_model_constants(const model& m) {
     // update (outside_box, double-precision clipping and union; docs/model.md §2.2), as an
     // exactly convex one does (placed in the earth frame, both are convex to rounding only).
     c.convex = geometry::is_convex(m.waterline()) || geometry::is_convex_to_rounding(m.waterline(), convex_rounding_turn);
+    c.drift = drift_law(m.def().ice_drift);
     return c;
 }
 
@@ -151,6 +152,9 @@ std::shared_ptr<const model> make_model(model_def def) {
     if (!std::isfinite(c.dock_length) || c.dock_length < 0.0) throw error(errc::invalid_input, "model: channel.dock_length_m: must be >= 0");
     if (!std::isfinite(c.open_water_extent) || c.open_water_extent < 1.0 || c.open_water_extent > 100.0)
         throw error(errc::invalid_input, "model: channel.open_water_extent: must be in [1, 100] ship lengths");
+    validate_ice_drift(def.ice_drift);
+    if (!def.ice_drift.empty() && def.open_water)
+        throw error(errc::invalid_input, "model: ice_field.drift: an open-water model has no ice to drift");
     def.ice = complete_ice(def.ice, def.hull.scale);
     return std::make_shared<const model>(std::move(def), model::construct_key{});
 }

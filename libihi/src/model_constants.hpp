@@ -2,6 +2,7 @@
 // What the step pipeline derives from a model, computed once by make_model() and shared by every
 // simulation of the model and every snapshot of them (model::constants(); docs/architecture.md §3).
 #include "forces/contact_set.hpp"
+#include "ice_drift.hpp"
 #include "ihi/model.hpp"
 
 namespace ihi::detail {
@@ -21,6 +22,8 @@ struct model_constants {
     /// The waterline is convex (exactly, or to rounding: docs/model.md §2.2): the channel
     /// update takes its convex path.
     bool convex = false;
+    /// The ice's drift over time (still ice: no drift).
+    drift_law drift;
 };
 
 /// Computed from a model whose segments and dimensions are set (the end of its constructor).

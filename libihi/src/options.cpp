@@ -24,10 +24,11 @@ option_info flag(const char* key, const char* module, bool mo::*m, const char* d
     return d;
 }
 
-option_info number(const char* key, const char* module, double mo::*m, double lo, double hi, const char* unit, const char* doc,
-                   bool lo_open = false) {
+option_info number(const char* key, const char* module, double mo::*m, double lo, double hi, const char* unit,
+                   const char* doc, bool lo_open = false) {
     option_info d;
-    d.key = key, d.module = module, d.kind = option_kind::number, d.lo = lo, d.hi = hi, d.lo_open = lo_open, d.unit = unit, d.doc = doc;
+    d.key = key, d.module = module, d.kind = option_kind::number, d.lo = lo, d.hi = hi, d.lo_open = lo_open,
+    d.unit = unit, d.doc = doc;
     d.get = [m](const mo& o) { return o.*m; };
     d.set = [m](mo& o, double v) { o.*m = v; };
     return d;
@@ -52,7 +53,8 @@ option_info integer(const char* key, const char* module, I mo::*m, double lo, do
 template <class E>
 option_info choice(const char* key, const char* module, E mo::*m, const io::choice_list<E>& list, const char* doc) {
     option_info d;
-    d.key = key, d.module = module, d.kind = option_kind::choice, d.lo = 0, d.hi = static_cast<double>(list.size()) - 1, d.doc = doc;
+    d.key = key, d.module = module, d.kind = option_kind::choice, d.lo = 0, d.hi = static_cast<double>(list.size()) - 1,
+    d.doc = doc;
     d.choices = io::names(list);
     // The index of the value in the list (-1 for a value that is none of the enum's: an
     // embedder's cast); the list is the file's names, so this does not rely on enum numbering.
@@ -68,111 +70,143 @@ option_info choice(const char* key, const char* module, E mo::*m, const io::choi
 std::vector<option_info> build_table() {
     std::vector<option_info> t;
     // --- breaking (docs/model.md §3)
-    t.push_back(flag("breaking", "breaking", &mo::breaking, "module switch; a disabled module contributes exactly zero"));
-    t.push_back(choice("breaking_model", "breaking", &mo::breaking_model, io::breaking_formula_names(),
-                       "F2 Croasdale 2-D beam line load per contact width (the mean-load reading of §3.9), or F1 Kashtelyan's cusp "
-                       "load C_f (θ/π)² σ_f h² over the cusp base × the duty factor (§3.3, §3.9)"));
-    t.push_back(choice("breaking_process", "breaking", &mo::breaking_process, io::breaking_process_names(),
-                       "how the edge fails (§3.10): the mean failure line load on an edge that follows the hull, or the cusp cycle "
-                       "(crushing at the real ice edge until the wedge fails; the cusp joins the channel) [S process, Su et al. "
-                       "2010; D rules]"));
-    t.push_back(number("breaking_factor", "breaking", &mo::breaking_factor, 0.0, 100.0, "", "κ_b, calibration factor on breaking (not tuned) [G]"));
-    t.push_back(flag("in_plane_correction", "breaking", &mo::in_plane_correction, "apply the in-plane correction k_ip of §3.5 [D]"));
+    t.push_back(
+        flag("breaking", "breaking", &mo::breaking, "module switch; a disabled module contributes exactly zero"));
+    t.push_back(choice(
+        "breaking_model", "breaking", &mo::breaking_model, io::breaking_formula_names(),
+        "F2 Croasdale 2-D beam line load per contact width (the mean-load reading of §3.9), or F1 Kashtelyan's cusp "
+        "load C_f (θ/π)² σ_f h² over the cusp base × the duty factor (§3.3, §3.9)"));
+    t.push_back(choice(
+        "breaking_process", "breaking", &mo::breaking_process, io::breaking_process_names(),
+        "how the edge fails (§3.10): the mean failure line load on an edge that follows the hull, or the cusp cycle "
+        "(crushing at the real ice edge until the wedge fails; the cusp joins the channel) [S process, Su et al. "
+        "2010; D rules]"));
+    t.push_back(number("breaking_factor", "breaking", &mo::breaking_factor, 0.0, 100.0, "",
+                       "κ_b, calibration factor on breaking (not tuned) [G]"));
+    t.push_back(flag("in_plane_correction", "breaking", &mo::in_plane_correction,
+                     "apply the in-plane correction k_ip of §3.5 [D]"));
     t.push_back(number("in_plane_eccentricity", "breaking", &mo::in_plane_eccentricity, 0.0, 0.5, "",
                        "e/h, lever of the in-plane force above the mid-plane (§3.5) [G]"));
     t.push_back(choice("breaking_speed_factor", "breaking", &mo::breaking_speed_factor, io::speed_factor_names(),
                        "quasi-static failure loads, or × (1 + 1.4 v_n/√(g h)) on breaking (Lindqvist 1989; §3.9)"));
     t.push_back(number("cusp_coefficient", "breaking", &mo::cusp_coefficient, 0.0, 100.0, "",
                        "C_f of Kashtelyan's cusp load (kashtelyan_cusp and the cusp cycle; §3.3) [S]", true));
-    t.push_back(angle("cusp_angle", "breaking", &mo::cusp_angle, 1.0, 180.0,
-                      "cusp opening angle θ of kashtelyan_cusp, and of the cusp cycle with cusp_angle_rule = fixed [G]"));
-    t.push_back(number("cusp_duty_factor", "breaking", &mo::cusp_duty_factor, 0.0, 1.0, "",
-                       "κ of kashtelyan_cusp; 0 = δ_f/(3R), the deflection at failure over the cusp's crushing travel (§3.9) [G]"));
+    t.push_back(
+        angle("cusp_angle", "breaking", &mo::cusp_angle, 1.0, 180.0,
+              "cusp opening angle θ of kashtelyan_cusp, and of the cusp cycle with cusp_angle_rule = fixed [G]"));
+    t.push_back(number(
+        "cusp_duty_factor", "breaking", &mo::cusp_duty_factor, 0.0, 1.0, "",
+        "κ of kashtelyan_cusp; 0 = δ_f/(3R), the deflection at failure over the cusp's crushing travel (§3.9) [G]"));
     t.push_back(number("breaking_length_coeff", "breaking", &mo::breaking_length_coeff, 1e-3, 10.0, "",
                        "C_l in R = C_l l_c (1 + C_v v_n) (§3.8) [S]/[G]"));
     {
-        option_info d = number("breaking_length_speed_coeff", "breaking", &mo::breaking_length_speed_coeff, -100.0, 100.0, "s/m",
-                               "C_v: derived = −0.1 s/m at full scale × √(1/s) for a hull of scale s (−0.46690 s/m at 1:21.8); a "
-                               "number overrides (§3.8) [G]");
+        option_info d =
+            number("breaking_length_speed_coeff", "breaking", &mo::breaking_length_speed_coeff, -100.0, 100.0, "s/m",
+                   "C_v: derived = −0.1 s/m at full scale × √(1/s) for a hull of scale s (−0.46690 s/m at 1:21.8); a "
+                   "number overrides (§3.8) [G]");
         d.nan_is_derived = true;
         t.push_back(d);
     }
     t.push_back(number("min_breaking_length_factor", "breaking", &mo::min_breaking_length_factor, 1e-3, 1.0, "",
                        "floor on (1 + C_v v_n) (§3.8) [G]"));
     // --- the cusp cycle (breaking_process = cusp_cycle; docs/model.md §3.10)
-    t.push_back(choice("cusp_angle_rule", "cusp_cycle", &mo::cusp_angle_rule, io::cusp_angle_rule_names(),
-                       "wedge angle θ at a contact: the share of intact ice on the circle of radius R around it, or cusp_angle "
-                       "everywhere [G]"));
-    t.push_back(angle("cusp_angle_min", "cusp_cycle", &mo::cusp_angle_min, 1.0, 360.0, "θ from local_edge is clipped to [min, max] [G]"));
-    t.push_back(angle("cusp_angle_max", "cusp_cycle", &mo::cusp_angle_max, 1.0, 360.0, "(at least cusp_angle_min) [G]"));
-    t.push_back(number("cusp_zone_length", "cusp_cycle", &mo::cusp_zone_length, 0.1, 10.0, "breaking lengths",
-                       "contact zones (connected waterline in intact ice) are cut into contacts of at most this many breaking "
-                       "lengths; each fails on its own [G]"));
+    t.push_back(
+        choice("cusp_angle_rule", "cusp_cycle", &mo::cusp_angle_rule, io::cusp_angle_rule_names(),
+               "wedge angle θ at a contact: the share of intact ice on the circle of radius R around it, or cusp_angle "
+               "everywhere [G]"));
+    t.push_back(angle("cusp_angle_min", "cusp_cycle", &mo::cusp_angle_min, 1.0, 360.0,
+                      "θ from local_edge is clipped to [min, max] [G]"));
+    t.push_back(
+        angle("cusp_angle_max", "cusp_cycle", &mo::cusp_angle_max, 1.0, 360.0, "(at least cusp_angle_min) [G]"));
+    t.push_back(
+        number("cusp_zone_length", "cusp_cycle", &mo::cusp_zone_length, 0.1, 10.0, "breaking lengths",
+               "contact zones (connected waterline in intact ice) are cut into contacts of at most this many breaking "
+               "lengths; each fails on its own [G]"));
     t.push_back(integer("cusp_arc_vertices", "cusp_cycle", &mo::cusp_arc_vertices, 8, 64,
                         "vertices of the full circle that outlines a cusp (its arc is the part in intact ice)"));
-    t.push_back(number("cusp_scatter", "cusp_cycle", &mo::cusp_scatter, 0.0, 0.45, "",
-                       "coefficient of variation of R per cusp: R (1 + cov z), z standard normal clipped to ±2, seeded [G]"));
+    t.push_back(
+        number("cusp_scatter", "cusp_cycle", &mo::cusp_scatter, 0.0, 0.45, "",
+               "coefficient of variation of R per cusp: R (1 + cov z), z standard normal clipped to ±2, seeded [G]"));
     t.push_back(integer("cusp_seed", "cusp_cycle", &mo::cusp_seed, 0, 4294967295.0,
                         "seed of the scatter (counter-based: deterministic, restored with the state)"));
-    t.push_back(angle("cusp_sliding_angle", "cusp_cycle", &mo::cusp_sliding_angle, 0.0, 45.0,
-                      "a contact whose hull point moves within this angle of the ice edge (v_n < sin(angle) |v|) slides: its "
-                      "cusp goes at once, without load; 0 = never [G]"));
-    t.push_back(number("cusp_clearing_advance", "cusp_cycle", &mo::cusp_clearing_advance, 0.01, 10.0, "breaking lengths",
-                       "a broken piece loads the hull (clearing) while the hull advances this far into it at its normal speed "
-                       "at birth [D]"));
+    t.push_back(
+        angle("cusp_sliding_angle", "cusp_cycle", &mo::cusp_sliding_angle, 0.0, 45.0,
+              "a contact whose hull point moves within this angle of the ice edge (v_n < sin(angle) |v|) slides: its "
+              "cusp goes at once, without load; 0 = never [G]"));
+    t.push_back(
+        number("cusp_clearing_advance", "cusp_cycle", &mo::cusp_clearing_advance, 0.01, 10.0, "breaking lengths",
+               "a broken piece loads the hull (clearing) while the hull advances this far into it at its normal speed "
+               "at birth [D]"));
     // --- clearing (docs/model.md §4)
-    t.push_back(flag("clearing", "clearing", &mo::clearing, "module switch; a disabled module contributes exactly zero"));
-    t.push_back(choice("turning_drag", "clearing", &mo::turning_drag, io::turning_drag_names(),
-                       "eq 3-47 read as the work of the drag moment about the hinge [D], or the thesis constant 0.1675 with "
-                       "G = 1/(cos ψ − μ sin ψ) [G] (§4.1)"));
-    t.push_back(number("drag_coefficient", "clearing", &mo::drag_coefficient, 0.0, 10.0, "", "C_d of the turning cusp, after Kotras et al. (1983) [T]"));
+    t.push_back(
+        flag("clearing", "clearing", &mo::clearing, "module switch; a disabled module contributes exactly zero"));
+    t.push_back(
+        choice("turning_drag", "clearing", &mo::turning_drag, io::turning_drag_names(),
+               "eq 3-47 read as the work of the drag moment about the hinge [D], or the thesis constant 0.1675 with "
+               "G = 1/(cos ψ − μ sin ψ) [G] (§4.1)"));
+    t.push_back(number("drag_coefficient", "clearing", &mo::drag_coefficient, 0.0, 10.0, "",
+                       "C_d of the turning cusp, after Kotras et al. (1983) [T]"));
     t.push_back(number("added_mass_factor", "clearing", &mo::added_mass_factor, 0.0, 2.0, "",
                        "k_am on Blevins' plate added mass (0.5–1; 1 = the thesis' unbounded-fluid value; §4.3) [G]"));
-    t.push_back(choice("clearing_velocity", "clearing", &mo::clearing_velocity, io::clearing_velocity_names(),
-                       "V of eqs 3-51/3-52: the hull point's speed over the ice (= ship speed straight ahead, as in the "
-                       "thesis), v_n [G], or the ship speed (§4.2)"));
+    t.push_back(
+        choice("clearing_velocity", "clearing", &mo::clearing_velocity, io::clearing_velocity_names(),
+               "V of eqs 3-51/3-52: the hull point's speed over the ice (= ship speed straight ahead, as in the "
+               "thesis), v_n [G], or the ship speed (§4.2)"));
     t.push_back(choice("double_counting", "clearing", &mo::double_counting, io::double_counting_names(),
                        "turning keeps drag only and the buoyancy strips start at the waterline, or turning keeps its "
                        "hydrostatic moment M_b and the strips start at D sin ψ (§4.1) [G]"));
     // --- buoyancy (docs/model.md §5)
-    t.push_back(flag("buoyancy", "buoyancy", &mo::buoyancy, "module switch; a disabled module contributes exactly zero"));
-    t.push_back(choice("coverage", "buoyancy", &mo::coverage, io::coverage_names(),
-                       "each bottom half covered by (broken-ice area flux on its side)/(bottom area flux), or fully whenever its "
-                       "side breaks ice (§5.3) [G]"));
+    t.push_back(
+        flag("buoyancy", "buoyancy", &mo::buoyancy, "module switch; a disabled module contributes exactly zero"));
+    t.push_back(choice(
+        "coverage", "buoyancy", &mo::coverage, io::coverage_names(),
+        "each bottom half covered by (broken-ice area flux on its side)/(bottom area flux), or fully whenever its "
+        "side breaks ice (§5.3) [G]"));
     t.push_back(number("bottom_length_fraction", "buoyancy", &mo::bottom_length_fraction, 0.0, 1.0, "waterline lengths",
                        "bottom covered from the leading end to this fraction of L (§5.3) [G]"));
     t.push_back(choice("buoyancy_speed_factor", "buoyancy", &mo::buoyancy_speed_factor, io::speed_factor_names(),
                        "none, or × (1 + 9.4 V/√(g L)) on buoyancy (Lindqvist 1989; §5)"));
     // --- contact and channel numerics (docs/model.md §2)
-    t.push_back(integer("segments_per_side", "channel", &mo::segments_per_side, 4, 4000, "waterline segments per side after resampling"));
-    t.push_back(number("channel_update_distance", "channel", &mo::channel_update_distance, 0.0, 10.0, "segment lengths",
-                       "the channel absorbs the waterline once the hull has moved this far since the last absorption; 0 = every "
-                       "step (the reference, tested to agree within 1 %) (§2.2)"));
-    t.push_back(number("channel_update_min_distance", "channel", &mo::channel_update_min_distance, 0.0, 0.1, "waterline lengths",
-                       "floor of the update distance (7.5 mm at model scale), so that finer segments do not update more often; "
-                       "inactive up to 250 segments per side on any hull; 0 = no floor (§2.2)"));
-    t.push_back(number("contact_tolerance", "channel", &mo::contact_tolerance, 1e-9, 0.1, "segment lengths",
-                       "exact-boundary guard: a piece is in intact ice only beyond this distance outside the channel (§2.3)"));
-    t.push_back(number("channel_simplify", "channel", &mo::channel_simplify, 0.0, 1.0, "contact tolerances", "channel vertex simplification"));
-    t.push_back(number("channel_tile", "channel", &mo::channel_tile, 0.0, 100.0, "waterline lengths",
-                       "the channel is stored in square tiles of this side, so an update costs the same after 10 m or 10 km; "
-                       "0 = one polygon set (the reference); else at least 0.05"));
-    t.push_back(choice("channel_absorb", "channel", &mo::channel_absorb, io::absorb_region_names(),
-                       "what an update unions into the channel: the waterline on the tiles that hold waterline outside the "
-                       "channel (exact: tested to 1e-6), or the whole waterline (the reference)"));
-    t.push_back(number("absorb_tolerance", "channel", &mo::absorb_tolerance, 0.0, 1.0, "contact tolerances",
-                       "with outside_box: pieces outside the channel by less than this are neither contact nor absorbed; 0 = any "
-                       "depth"));
-    t.push_back(number("reentry_dilation", "channel", &mo::reentry_dilation, 0.0, 0.1, "segment lengths",
-                       "with outside_box: an update whose outside pieces are all shallower than this is a re-entry grazing the "
-                       "channel walls; it absorbs the waterline dilated by this distance; 0 = off"));
-    t.push_back(choice("channel_union", "channel", &mo::channel_union, io::channel_boolean_names(),
-                       "a double-precision union per tile (Boost.Geometry, accepted only if valid, else CGAL's exact union), or "
-                       "CGAL's exact union always (the reference); loads agree to 1e-6"));
+    t.push_back(integer("segments_per_side", "channel", &mo::segments_per_side, 4, 4000,
+                        "waterline segments per side after resampling"));
+    t.push_back(number(
+        "channel_update_distance", "channel", &mo::channel_update_distance, 0.0, 10.0, "segment lengths",
+        "the channel absorbs the waterline once the hull has moved this far since the last absorption; 0 = every "
+        "step (the reference, tested to agree within 1 %) (§2.2)"));
+    t.push_back(number(
+        "channel_update_min_distance", "channel", &mo::channel_update_min_distance, 0.0, 0.1, "waterline lengths",
+        "floor of the update distance (7.5 mm at model scale), so that finer segments do not update more often; "
+        "inactive up to 250 segments per side on any hull; 0 = no floor (§2.2)"));
+    t.push_back(
+        number("contact_tolerance", "channel", &mo::contact_tolerance, 1e-9, 0.1, "segment lengths",
+               "exact-boundary guard: a piece is in intact ice only beyond this distance outside the channel (§2.3)"));
+    t.push_back(number("channel_simplify", "channel", &mo::channel_simplify, 0.0, 1.0, "contact tolerances",
+                       "channel vertex simplification"));
+    t.push_back(
+        number("channel_tile", "channel", &mo::channel_tile, 0.0, 100.0, "waterline lengths",
+               "the channel is stored in square tiles of this side, so an update costs the same after 10 m or 10 km; "
+               "0 = one polygon set (the reference); else at least 0.05"));
+    t.push_back(
+        choice("channel_absorb", "channel", &mo::channel_absorb, io::absorb_region_names(),
+               "what an update unions into the channel: the waterline on the tiles that hold waterline outside the "
+               "channel (exact: tested to 1e-6), or the whole waterline (the reference)"));
+    t.push_back(number(
+        "absorb_tolerance", "channel", &mo::absorb_tolerance, 0.0, 1.0, "contact tolerances",
+        "with outside_box: pieces outside the channel by less than this are neither contact nor absorbed; 0 = any "
+        "depth"));
+    t.push_back(
+        number("reentry_dilation", "channel", &mo::reentry_dilation, 0.0, 0.1, "segment lengths",
+               "with outside_box: an update whose outside pieces are all shallower than this is a re-entry grazing the "
+               "channel walls; it absorbs the waterline dilated by this distance; 0 = off"));
+    t.push_back(choice(
+        "channel_union", "channel", &mo::channel_union, io::channel_boolean_names(),
+        "a double-precision union per tile (Boost.Geometry, accepted only if valid, else CGAL's exact union), or "
+        "CGAL's exact union always (the reference); loads agree to 1e-6"));
     // --- free manoeuvres
-    t.push_back(choice("free_ice_coupling", "free_manoeuvre", &mo::free_ice_coupling, io::ice_coupling_names(),
-                       "the ice loads of a step's start act over the step as reactions that may stop the ship but never push "
-                       "it (scaled so that the ice power is zero at the step's end), or in full (plain explicit coupling)"));
+    t.push_back(
+        choice("free_ice_coupling", "free_manoeuvre", &mo::free_ice_coupling, io::ice_coupling_names(),
+               "the ice loads of a step's start act over the step as reactions that may stop the ship but never push "
+               "it (scaled so that the ice power is zero at the step's end), or in full (plain explicit coupling)"));
     return t;
 }
 
@@ -187,7 +221,8 @@ error_site site_of(const std::string& key, const std::string& problem) {
 
 [[noreturn]] void out_of_range(const option_info& d, const std::string& value) {
     const std::string problem = fmt::format("{} is out of range (allowed: {})", value, d.allowed());
-    throw error(errc::invalid_input, fmt::format("model: options.{}: {}", d.key, problem), site_of("options." + d.key, problem));
+    throw error(errc::invalid_input, fmt::format("model: options.{}: {}", d.key, problem),
+                site_of("options." + d.key, problem));
 }
 
 }  // namespace
@@ -204,7 +239,8 @@ std::string option_info::allowed() const {
         for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
         return s;
     }
-    std::string s = fmt::format("{}{}, {}{}", lo_open ? "(" : "[", number_text(lo), number_text(hi), hi_open ? ")" : "]");
+    std::string s =
+        fmt::format("{}{}, {}{}", lo_open ? "(" : "[", number_text(lo), number_text(hi), hi_open ? ")" : "]");
     if (!unit.empty()) s += " " + unit;
     return s;
 }
@@ -224,7 +260,8 @@ void check_model_options(const model_options& o) {
     for (const option_info& d : model_option_table()) {
         const double v = d.get(o);
         switch (d.kind) {
-            case option_kind::flag: break;
+            case option_kind::flag:
+                break;
             case option_kind::choice:
                 if (v < 0.0) out_of_range(d, "a value that is none of the choices");
                 break;
@@ -237,21 +274,27 @@ void check_model_options(const model_options& o) {
                 const double lo = d.kind == option_kind::angle ? units::deg_to_rad(d.lo) : d.lo;
                 const double hi = d.kind == option_kind::angle ? units::deg_to_rad(d.hi) : d.hi;
                 const bool ok = std::isfinite(v) && (d.lo_open ? v > lo : v >= lo) && (d.hi_open ? v < hi : v <= hi);
-                if (!ok) out_of_range(d, d.kind == option_kind::angle ? fmt::format("{:g} rad ({:g} deg)", v, x) : number_text(v));
+                if (!ok)
+                    out_of_range(
+                        d, d.kind == option_kind::angle ? fmt::format("{:g} rad ({:g} deg)", v, x) : number_text(v));
                 break;
             }
         }
     }
     // Rules between options.
     if (o.cusp_angle_max < o.cusp_angle_min)
-        throw error(errc::invalid_input,
-                    fmt::format("model: options.cusp_angle_max: {:g} deg is less than options.cusp_angle_min ({:g} deg)",
-                                units::rad_to_deg(o.cusp_angle_max), units::rad_to_deg(o.cusp_angle_min)),
-                    site_of("options.cusp_angle_max", "less than cusp_angle_min"));
+        throw error(
+            errc::invalid_input,
+            fmt::format("model: options.cusp_angle_max: {:g} deg is less than options.cusp_angle_min ({:g} deg)",
+                        units::rad_to_deg(o.cusp_angle_max), units::rad_to_deg(o.cusp_angle_min)),
+            site_of("options.cusp_angle_max", "less than cusp_angle_min"));
     if (o.channel_tile > 0.0 && o.channel_tile < 0.05)
-        throw error(errc::invalid_input,
-                    fmt::format("model: options.channel_tile: {:g} is out of range (allowed: 0 (no tiles) or [0.05, 100] waterline lengths)", o.channel_tile),
-                    site_of("options.channel_tile", "out of range (allowed: 0 (no tiles) or [0.05, 100] waterline lengths)"));
+        throw error(
+            errc::invalid_input,
+            fmt::format("model: options.channel_tile: {:g} is out of range (allowed: 0 (no tiles) or [0.05, 100] "
+                        "waterline lengths)",
+                        o.channel_tile),
+            site_of("options.channel_tile", "out of range (allowed: 0 (no tiles) or [0.05, 100] waterline lengths)"));
 }
 
 std::string options_toml(const model_options& o) {
@@ -259,14 +302,19 @@ std::string options_toml(const model_options& o) {
     for (const option_info& d : model_option_table()) {
         const double v = d.file_value(o);
         switch (d.kind) {
-            case option_kind::flag: s += fmt::format("{} = {}\n", d.key, v != 0.0 ? "true" : "false"); break;
-            case option_kind::integer: s += fmt::format("{} = {}\n", d.key, static_cast<long long>(v)); break;
+            case option_kind::flag:
+                s += fmt::format("{} = {}\n", d.key, v != 0.0 ? "true" : "false");
+                break;
+            case option_kind::integer:
+                s += fmt::format("{} = {}\n", d.key, static_cast<long long>(v));
+                break;
             case option_kind::choice:
-                s += fmt::format("{} = \"{}\"\n", d.key, v >= 0.0 ? d.choices[static_cast<std::size_t>(v)] : std::string("?"));
+                s += fmt::format("{} = \"{}\"\n", d.key,
+                                 v >= 0.0 ? d.choices[static_cast<std::size_t>(v)] : std::string("?"));
                 break;
             case option_kind::number:
             case option_kind::angle:
-                if (std::isnan(v) && d.nan_is_derived) break;  // derived: leave it to make_model()
+                if (std::isnan(v) && d.nan_is_derived) break;    // derived: leave it to make_model()
                 s += fmt::format("{} = {}\n", d.file_key(), v);  // shortest text that reads back to v
                 break;
         }
@@ -291,9 +339,15 @@ std::string options_markdown() {
             std::string dflt;
             const double v = d.file_value(def);
             switch (d.kind) {
-                case option_kind::flag: dflt = v != 0.0 ? "`true`" : "`false`"; break;
-                case option_kind::choice: dflt = "`" + d.choices[static_cast<std::size_t>(v)] + "`"; break;
-                case option_kind::integer: dflt = fmt::format("{}", static_cast<long long>(v)); break;
+                case option_kind::flag:
+                    dflt = v != 0.0 ? "`true`" : "`false`";
+                    break;
+                case option_kind::choice:
+                    dflt = "`" + d.choices[static_cast<std::size_t>(v)] + "`";
+                    break;
+                case option_kind::integer:
+                    dflt = fmt::format("{}", static_cast<long long>(v));
+                    break;
                 case option_kind::number:
                 case option_kind::angle:
                     dflt = std::isnan(v) && d.nan_is_derived ? std::string("derived") : number_text(v);

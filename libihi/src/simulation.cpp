@@ -118,7 +118,7 @@ static_assert(sizeof(contact_summary) == 4 * sizeof(int) + sizeof(double) + 16 *
 static_assert(sizeof(warning_counts) == warning_kinds * sizeof(std::int64_t));
 
 constexpr std::uint32_t state_magic = 0x53494849u;  // "IHIS"
-constexpr std::uint32_t state_format = 3;           // 2: with the warning counts; 3: with the cusp cycle's events and pieces
+constexpr std::uint32_t state_format = 4;           // 2: with the warning counts; 3: with the cusp cycle's events and pieces; 4: with the host's ice drift
 
 // FNV-1a over bytes: the model fingerprint of a serialised state.
 struct fnv1a {
@@ -156,6 +156,9 @@ std::uint64_t model_fingerprint(const model& m) {
     f.add(o.channel_update_min_distance);
     f.add(o.contact_tolerance);
     f.add(static_cast<std::uint8_t>(o.breaking_process));
+    const ice_drift_def& d = m.def().ice_drift;
+    f.add(static_cast<std::uint64_t>(d.t.size()));
+    for (std::size_t i = 0; i < d.t.size(); ++i) f.add(d.t[i]), f.add(d.vx[i]), f.add(d.vy[i]);
     return f.h;
 }
 
@@ -201,6 +204,11 @@ struct simulation::impl {
     hydro_breakdown hyd;
     double ice_applied = 1.0;  // fraction of the ice load applied over the last step (free mode)
     ice_def ice_now;           // the ice of this run: the model's, or the last set_ice()
+    // The host's ice drift (set_ice_drift()): from time drift_t0 the ice has moved
+    // drift_d0 + drift_v (t - drift_t0); without it, the model's drift law.
+    bool drift_host = false;
+    double drift_t0 = 0.0;
+    vec2 drift_d0{}, drift_v{};
     geometry::channel_tracker channel;
     motion_sample state;
     motion_sample pending;
@@ -219,14 +227,20 @@ struct simulation::impl {
 
     // --- derived from the state (rebuilt by read())
     geometry::channel_index edges;
-    ring wl_earth;  // waterline at the current pose
+    ring wl_earth;  // waterline at the current pose, in the ice frame (= the earth frame in still ice)
+    // The ice frame is the earth frame moved with the ice's drift (docs/model.md §2.4): the
+    // channel is tracked in it. The hull's pose in it and the hull's body velocity relative to
+    // the ice are what every ice stage uses; in still ice they are the pose and velocity.
+    pose geo;
+    twist rel;
+    vec2 drift_off{}, drift_vel{};  // how far the ice has moved since t = 0 [m], its velocity [m/s] (earth)
 
     // --- per-step scratch, not state
     step_context ctx;
 
     impl(std::shared_ptr<const model> model_, std::shared_ptr<const motion> motion_, motion_sample initial)
         : m(std::move(model_)), mo(std::move(motion_)), mc(&m->constants()), modules(mc->modules), ice_now(m->ice()),
-          channel(initial_rings(*m, initial), m->options().channel_tile * m->def().hull.length,
+          channel(initial_rings(*m, relative_to_ice(*m, initial)), m->options().channel_tile * m->def().hull.length,
                   m->options().channel_simplify * m->options().contact_tolerance * m->mean_segment_length(),
                   m->options().contact_tolerance * m->mean_segment_length(),
                   // Tile grid centred on the start, so a straight track runs along tile middles.
@@ -235,6 +249,7 @@ struct simulation::impl {
                   m->options().channel_union == channel_boolean::fast_double),
           state(initial), pending(initial) {
         loads.resize(m->segments().size());
+        place_in_ice();
         place_waterline();
         channel.absorb(wl_earth, mc->convex);
         wl_at_update = wl_earth;
@@ -278,7 +293,40 @@ struct simulation::impl {
     void place_waterline() {
         const ring& body = m->waterline();
         wl_earth.resize(body.size());
-        for (std::size_t i = 0; i < body.size(); ++i) wl_earth[i] = vec::to_earth(state.pose, body[i]);
+        for (std::size_t i = 0; i < body.size(); ++i) wl_earth[i] = vec::to_earth(geo, body[i]);
+    }
+
+    // A motion sample at t = 0 with its velocity relative to the model's ice (the ice edge is
+    // placed at the hull's leading end for the motion relative to the ice).
+    static motion_sample relative_to_ice(const model& m, motion_sample s) {
+        if (m.constants().drift.still()) return s;
+        const vec2 vb = vec::rotation(s.pose.psi).to_body(m.constants().drift.velocity(0.0));
+        s.velocity.u -= vb.x;
+        s.velocity.v -= vb.y;
+        return s;
+    }
+
+    bool still_ice() const { return !drift_host && mc->drift.still(); }
+
+    // The hull in the ice frame at this step's time (geo, rel, drift_off, drift_vel).
+    void place_in_ice() {
+        if (still_ice()) {
+            geo = state.pose;
+            rel = state.velocity;
+            drift_off = drift_vel = {0.0, 0.0};
+            return;
+        }
+        const double t = time_now();
+        if (drift_host) {
+            drift_vel = drift_v;
+            drift_off = {drift_d0.x + drift_v.x * (t - drift_t0), drift_d0.y + drift_v.y * (t - drift_t0)};
+        } else {
+            drift_vel = mc->drift.velocity(t);
+            drift_off = mc->drift.offset(t);
+        }
+        geo = {state.pose.x - drift_off.x, state.pose.y - drift_off.y, state.pose.psi};
+        const vec2 vb = vec::rotation(state.pose.psi).to_body(drift_vel);
+        rel = {state.velocity.u - vb.x, state.velocity.v - vb.y, state.velocity.r};
     }
 
     // The waterline to absorb, scaled about the centre of mass by 1 + s with s a few 1e-9 that
@@ -289,10 +337,10 @@ struct simulation::impl {
     // below the contact tolerance, so no contact changes.
     const ring& inflated_waterline() {
         const double s = 1.0 + 2e-9 * static_cast<double>(1 + updates % 5);
-        const vec::rotation rot(state.pose.psi);
+        const vec::rotation rot(geo.psi);
         const ring& body = m->waterline();
         ctx.absorb.resize(body.size());
-        for (std::size_t i = 0; i < body.size(); ++i) ctx.absorb[i] = rot.place(state.pose.x, state.pose.y, {body[i].x * s, body[i].y * s});
+        for (std::size_t i = 0; i < body.size(); ++i) ctx.absorb[i] = rot.place(geo.x, geo.y, {body[i].x * s, body[i].y * s});
         return ctx.absorb;
     }
 
@@ -316,6 +364,7 @@ struct simulation::impl {
         w.put(act);
         w.put(hyd);
         w.put(ice_applied);
+        w.put(drift_host), w.put(drift_t0), w.put(drift_d0), w.put(drift_v);
         add_ice(w, ice_now);
         w.put(f);
         w.put(contact);
@@ -371,6 +420,7 @@ struct simulation::impl {
         act = r.get<actuator_state>();
         hyd = r.get<hydro_breakdown>();
         ice_applied = r.get<double>();
+        drift_host = r.get<bool>(), drift_t0 = r.get<double>(), drift_d0 = r.get<vec2>(), drift_v = r.get<vec2>();
         for (double* v : {&ice_now.thickness, &ice_now.flexural_strength, &ice_now.crushing_strength, &ice_now.shear_strength, &ice_now.elastic_modulus,
                           &ice_now.poisson, &ice_now.density, &ice_now.water_density, &ice_now.friction})
             *v = r.get<double>();
@@ -420,6 +470,7 @@ struct simulation::impl {
         if (r.left != 0) bad("the state is corrupt (trailing bytes)");
         channel.restore(std::move(tiles), fast, exact);
         edges.update(channel.tiles(), channel.tile_size(), nullptr, channel.tile_origin());
+        place_in_ice();
         place_waterline();
     }
 
@@ -465,7 +516,7 @@ struct simulation::impl {
     // A free ship must not move more than one segment length in a step (ice would be skipped).
     void check_jump() {
         if (m->def().open_water) return;
-        const double v = hull_speed_bound(state.velocity);
+        const double v = hull_speed_bound(rel);  // over the ice
         if (v * m->dt() > m->mean_segment_length())
             fail("kinematics", fmt::format("the hull moves {:.3g} m per step, more than one segment ({:.3g} m); reduce simulation.dt below {:.3g} s",
                                            v * m->dt(), m->mean_segment_length(), m->mean_segment_length() / v));
@@ -545,6 +596,7 @@ struct simulation::impl {
     // distance since the last channel update (then this step ends with one).
     void place_hull(const motion_sample& s) {
         state = s;
+        place_in_ice();
         if (free_mode) {
             hyd = m->dynamics()->forces(state.velocity, act.rudder, act.propeller_rate);
             check_jump();
@@ -566,7 +618,7 @@ struct simulation::impl {
     // the channel, the clipping also keeps the pieces down to the absorb tolerance, for it.
     void find_contacts() {
         forces::contact_set& cs = ctx.contacts;
-        cs.reset(state.velocity);
+        cs.reset(rel);
         // Penetrations are recorded up to one segment (plus what the floor of the update
         // distance adds to it, penetration_cap()); in the cusp cycle, where the edge is the real
         // ice edge and a contact crushes until it fails, up to the largest breaking length.
@@ -604,7 +656,7 @@ struct simulation::impl {
     // Share of the circle of radius R around body point `at` that is intact ice (16 samples).
     double ice_share(const vec2& at, double R) const {
         constexpr int n = 16;
-        const vec2 c = vec::to_earth(state.pose, at);
+        const vec2 c = vec::to_earth(geo, at);
         int ice = 0;
         for (int i = 0; i < n; ++i) {
             const double a = (i + 0.5) * 2.0 * units::pi / n;
@@ -616,9 +668,9 @@ struct simulation::impl {
     // The penetration into today's ice of the hull point now at body point `at`, one step ago
     // (its earth position less its earth velocity x dt); 0 in the channel.
     double depth_before(const vec2& at) const {
-        const vec::rotation rot(state.pose.psi);
-        const vec2 p = rot.place(state.pose.x, state.pose.y, at);
-        const vec2 v = rot.to_earth(vec::point_velocity(state.velocity, at));
+        const vec::rotation rot(geo.psi);
+        const vec2 p = rot.place(geo.x, geo.y, at);
+        const vec2 v = rot.to_earth(vec::point_velocity(rel, at));
         const vec2 q{p.x - v.x * m->dt(), p.y - v.y * m->dt()};
         if (edges.contains(q)) return 0.0;
         return edges.distance(q, std::max(m->mean_segment_length(), cusp_depth_cap()));
@@ -641,7 +693,7 @@ struct simulation::impl {
         if (cusp_cycle()) {
             ctx.clearing = {};
             ctx.clearing.segments.resize(ctx.contacts.segments.size());
-            ctx.clearing.total = forces::clearing_pieces(pieces, time_now(), state.velocity, ctx.contacts.ship_speed, modules);
+            ctx.clearing.total = forces::clearing_pieces(pieces, time_now(), rel, ctx.contacts.ship_speed, modules);
             return;
         }
         forces::module_context with_modes = modules;
@@ -653,7 +705,7 @@ struct simulation::impl {
         if (cusp_cycle()) {
             ctx.buoyancy = {};
             ctx.buoyancy.segments.resize(ctx.contacts.segments.size());
-            ctx.buoyancy.total = forces::buoyancy_pieces(pieces, time_now(), state.velocity, ctx.contacts.ship_speed, modules);
+            ctx.buoyancy.total = forces::buoyancy_pieces(pieces, time_now(), rel, ctx.contacts.ship_speed, modules);
             return;
         }
         ctx.buoyancy = forces::buoyancy(ctx.contacts, modules);
@@ -676,7 +728,7 @@ struct simulation::impl {
             double R = fl.strength.R;
             if (o.cusp_scatter > 0.0) R *= 1.0 + o.cusp_scatter * std::clamp(forces::standard_normal(o.cusp_seed, n_events), -2.0, 2.0);
             ++n_events;
-            const vec2 ce = vec::to_earth(state.pose, c.at);
+            const vec2 ce = vec::to_earth(geo, c.at);  // ice frame
             ring disc(static_cast<std::size_t>(nv));
             for (int i = 0; i < nv; ++i) {
                 const double a = 2.0 * units::pi * i / nv;
@@ -692,7 +744,7 @@ struct simulation::impl {
             pieces.push_back(forces::make_broken_piece(modules, c, f, broken, t));
             breaking_event e;
             e.time = t;
-            e.at = ce;
+            e.at = still_ice() ? ce : vec2{ce.x + drift_off.x, ce.y + drift_off.y};  // earth frame
             e.at_body = c.at;
             e.radius = R;
             e.angle = fl.strength.theta;
@@ -912,7 +964,15 @@ struct simulation::impl {
             return y6{q0.x + comb(k1.x, k2.x, k3.x, k4.x), q0.y + comb(k1.y, k2.y, k3.y, k4.y), q0.psi + comb(k1.psi, k2.psi, k3.psi, k4.psi),
                       q0.u + comb(k1.u, k2.u, k3.u, k4.u), q0.v + comb(k1.v, k2.v, k3.v, k4.v), q0.r + comb(k1.r, k2.r, k3.r, k4.r)};
         };
-        auto power = [&](const y6& q) { return ice_full.X * q.u + ice_full.Y * q.v + ice_full.N * q.r; };
+        // The ice power at the step's end, with the hull's velocity relative to the ice (drifting
+        // ice may push a ship: it does work on it only while it moves faster than the hull).
+        const bool still = still_ice();
+        const vec2 v_ice = still ? vec2{0.0, 0.0} : drift_host ? drift_v : mc->drift.velocity(t_end);
+        auto power = [&](const y6& q) {
+            if (still) return ice_full.X * q.u + ice_full.Y * q.v + ice_full.N * q.r;
+            const vec2 vb = vec::rotation(q.psi).to_body(v_ice);
+            return ice_full.X * (q.u - vb.x) + ice_full.Y * (q.v - vb.y) + ice_full.N * q.r;
+        };
         y6 q1 = rk4(1.0);
         ice_applied = 1.0;
         const bool loaded = ice_full.X != 0.0 || ice_full.Y != 0.0 || ice_full.N != 0.0;
@@ -1051,6 +1111,17 @@ void simulation::set_ice(const ice_def& ice) {
     impl_->modules.ice = forces::make_ice_constants(impl_->ice_now);
 }
 const ice_def& simulation::ice() const noexcept { return impl_->ice_now; }
+void simulation::set_ice_drift(double vx, double vy) {
+    if (impl_->m->def().open_water) throw error(errc::illegal_state, "the model is open water (no ice to drift)");
+    if (!std::isfinite(vx) || !std::isfinite(vy) || std::hypot(vx, vy) > 20.0)
+        throw error(errc::invalid_input, fmt::format("set_ice_drift: ({:g}, {:g}) m/s (allowed: finite, speed <= 20 m/s)", vx, vy));
+    impl_->drift_d0 = impl_->drift_off;  // continuous: the ice is where it is now, and moves on at v
+    impl_->drift_t0 = impl_->time_now();
+    impl_->drift_v = {vx, vy};
+    impl_->drift_host = true;
+}
+vec2 simulation::ice_drift() const noexcept { return impl_->drift_vel; }
+vec2 simulation::ice_drift_offset() const noexcept { return impl_->drift_off; }
 void simulation::set_controls(const controls& c) {
     if (!impl_->free_mode) throw error(errc::illegal_state, "not a free manoeuvre (only a free manoeuvre has controls)");
     if (impl_->law) throw error(errc::illegal_state, "this simulation follows a control law (no host controls)");
@@ -1068,17 +1139,33 @@ const force_breakdown& simulation::forces() const noexcept { return impl_->f; }
 const std::vector<segment_load>& simulation::segment_loads() const noexcept { return impl_->loads; }
 const contact_summary& simulation::contact() const noexcept { return impl_->contact; }
 const std::vector<breaking_event>& simulation::breaking_events() const noexcept { return impl_->events; }
-std::vector<polygon_with_holes> simulation::channel() const { return impl_->channel.view(); }
+namespace {
+// Polygons of the ice frame moved by the ice's offset into the earth frame.
+std::vector<polygon_with_holes> shifted(std::vector<polygon_with_holes> polys, const vec2& by) {
+    if (by.x == 0.0 && by.y == 0.0) return polys;
+    auto move = [&](ring& r) {
+        for (vec2& p : r) p = {p.x + by.x, p.y + by.y};
+    };
+    for (polygon_with_holes& p : polys) {
+        move(p.outer);
+        for (ring& h : p.holes) move(h);
+    }
+    return polys;
+}
+}  // namespace
+
+std::vector<polygon_with_holes> simulation::channel() const { return shifted(impl_->channel.view(), impl_->drift_off); }
 std::vector<polygon_with_holes> simulation::channel_near(double x, double y, double radius) const {
     if (!std::isfinite(x) || !std::isfinite(y) || !(radius >= 0.0) || !std::isfinite(radius))
         throw error(errc::invalid_input, fmt::format("channel_near: x = {:g}, y = {:g}, radius = {:g} (allowed: finite, radius >= 0 m)", x, y, radius));
     std::vector<polygon_with_holes> out;
     const auto& tiles = impl_->channel.tiles();
-    for (geometry::tile_key k : impl_->channel.tiles_over(x - radius, x + radius, y - radius, y + radius)) {
+    const double xi = x - impl_->drift_off.x, yi = y - impl_->drift_off.y;  // in the ice frame
+    for (geometry::tile_key k : impl_->channel.tiles_over(xi - radius, xi + radius, yi - radius, yi + radius)) {
         const auto it = tiles.find(k);
         if (it != tiles.end()) out.insert(out.end(), it->second.begin(), it->second.end());
     }
-    return out;
+    return shifted(std::move(out), impl_->drift_off);
 }
 double simulation::channel_area() const { return impl_->channel.area(); }
 std::int64_t simulation::channel_updates() const noexcept { return impl_->updates; }

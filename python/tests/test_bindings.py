@@ -193,6 +193,20 @@ def test_set_ice_between_steps_and_host_only_scenarios(out_dir):
     assert sim.step_index == 1 and sim.state.u == 0.3
 
 
+def test_ice_drift_from_a_host():
+    """set_ice_drift(): the ice keeps its place and moves on; offsets and velocity are readable."""
+    sim = ihi.Simulation.from_scenario(ihi.load_scenario(STRAIGHT))
+    assert sim.ice_drift == (0.0, 0.0) and sim.ice_drift_offset == (0.0, 0.0)
+    sim.step(100)
+    sim.set_ice_drift(-0.1, 0.05)
+    sim.step(200)
+    assert sim.ice_drift == (-0.1, 0.05)
+    dx, dy = sim.ice_drift_offset
+    assert dx == pytest.approx(-0.1 * 2.0, abs=1e-12) and dy == pytest.approx(0.05 * 2.0, abs=1e-12)
+    with pytest.raises(ihi.InputError, match="20 m/s"):
+        sim.set_ice_drift(30.0, 0.0)
+
+
 def test_free_manoeuvre_from_a_scenario():
     scn = ihi.load_scenario(os.path.join(ROOT, "validation", "kvlcc2", "turning_35_stbd.toml"),
                             {"manoeuvre.duration": 4.0, "output.steady_from": 2.0})

@@ -26,10 +26,14 @@ namespace {
 double other_value(const ihi::option_info& d, const ihi::model_options& o) {
     const double v = d.get(o);
     switch (d.kind) {
-        case ihi::option_kind::flag: return v != 0.0 ? 0.0 : 1.0;
-        case ihi::option_kind::choice: return v + 1.0 <= d.hi ? v + 1.0 : 0.0;
-        case ihi::option_kind::integer: return v + 1.0 <= d.hi ? v + 1.0 : v - 1.0;
-        default: break;
+        case ihi::option_kind::flag:
+            return v != 0.0 ? 0.0 : 1.0;
+        case ihi::option_kind::choice:
+            return v + 1.0 <= d.hi ? v + 1.0 : 0.0;
+        case ihi::option_kind::integer:
+            return v + 1.0 <= d.hi ? v + 1.0 : v - 1.0;
+        default:
+            break;
     }
     const double lo = d.kind == ihi::option_kind::angle ? ihi::units::deg_to_rad(d.lo) : d.lo;
     const double hi = d.kind == ihi::option_kind::angle ? ihi::units::deg_to_rad(d.hi) : d.hi;
@@ -94,20 +98,29 @@ TEST(OptionsTable, AnEmbedderGetsTheFileRangesNanIncluded) {
         }
     };
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    expect_refused("NaN absorb tolerance", [&](ihi::model_options& o) { o.absorb_tolerance = nan; }, "options.absorb_tolerance");
-    expect_refused("NaN re-entry dilation", [&](ihi::model_options& o) { o.reentry_dilation = nan; }, "options.reentry_dilation");
-    expect_refused("negative factor", [](ihi::model_options& o) { o.breaking_factor = -1.0; }, "options.breaking_factor");
-    expect_refused("cusp angle of 0.5 deg (allowed from 1 deg, as in files)",
-                   [](ihi::model_options& o) { o.cusp_angle = ihi::units::deg_to_rad(0.5); }, "options.cusp_angle");
-    expect_refused("a cast enum", [](ihi::model_options& o) { o.turning_drag = static_cast<ihi::turning_drag_kind>(7); },
-                   "options.turning_drag");
-    expect_refused("max below min", [](ihi::model_options& o) { o.cusp_angle_max = 0.5 * o.cusp_angle_min; }, "options.cusp_angle_max");
-    expect_refused("a tiny tile", [](ihi::model_options& o) { o.channel_tile = 0.01; }, "options.channel_tile");
+    expect_refused(
+        "NaN absorb tolerance", [&](ihi::model_options& o) { o.absorb_tolerance = nan; }, "options.absorb_tolerance");
+    expect_refused(
+        "NaN re-entry dilation", [&](ihi::model_options& o) { o.reentry_dilation = nan; }, "options.reentry_dilation");
+    expect_refused(
+        "negative factor", [](ihi::model_options& o) { o.breaking_factor = -1.0; }, "options.breaking_factor");
+    expect_refused(
+        "cusp angle of 0.5 deg (allowed from 1 deg, as in files)",
+        [](ihi::model_options& o) { o.cusp_angle = ihi::units::deg_to_rad(0.5); }, "options.cusp_angle");
+    expect_refused(
+        "a cast enum", [](ihi::model_options& o) { o.turning_drag = static_cast<ihi::turning_drag_kind>(7); },
+        "options.turning_drag");
+    expect_refused(
+        "max below min", [](ihi::model_options& o) { o.cusp_angle_max = 0.5 * o.cusp_angle_min; },
+        "options.cusp_angle_max");
+    expect_refused(
+        "a tiny tile", [](ihi::model_options& o) { o.channel_tile = 0.01; }, "options.channel_tile");
 }
 
 TEST(OptionsTable, TheTomlTextReadsBackToTheSameOptionsForEveryOption) {
     // The defaults (breaking_length_speed_coeff stays derived: NaN in, NaN out).
-    expect_same_options(ihi::read_options_text(ihi::options_toml(ihi::model_options{}), "defaults"), ihi::model_options{});
+    expect_same_options(ihi::read_options_text(ihi::options_toml(ihi::model_options{}), "defaults"),
+                        ihi::model_options{});
     // Each option moved off its default, one at a time: through the writer and the reader.
     for (const ihi::option_info& d : ihi::model_option_table()) {
         ihi::model_options o;

@@ -1,6 +1,7 @@
 #pragma once
 /// @file ice.hpp  Level-ice and water properties (docs/model.md §8).
 #include <string>
+#include <vector>
 
 namespace ihi {
 
@@ -54,5 +55,25 @@ double characteristic_length(const ice_def& ice);
 /// Croasdale (1980) 2-D beam vertical edge line load at first flexural failure,
 /// V_b = sigma_f h^2 beta / 1.934, beta = 1/(sqrt 2 l_c) [N/m] (docs/model.md §3.3 F2).
 double croasdale_line_load(const ice_def& ice);
+
+/// Uniform drift of the ice (earth frame, docs/model.md §2.4): the channel and the intact ice move
+/// with it, and every load comes from the hull's motion relative to the ice. Constant (one sample)
+/// or a table over time: linear between samples, the first value before the first time and the last
+/// after the last. Empty = still ice.
+struct ice_drift_def {
+    std::vector<double> t;   ///< [s], >= 0 and strictly increasing
+    std::vector<double> vx;  ///< earth x component [m/s]
+    std::vector<double> vy;  ///< earth y component [m/s]
+    bool empty() const noexcept { return t.empty(); }
+};
+
+/// Throws ihi::error{invalid_input} naming `what` and the sample if the drift is malformed
+/// (sizes, non-finite, times not >= 0 and increasing, speeds above 20 m/s).
+void validate_ice_drift(const ice_drift_def& d, const std::string& what = "ice_field.drift");
+
+/// Reads a drift table: CSV with the header `t_s,vx_mps,vy_mps` (earth components) or
+/// `t_s,speed_mps,direction_deg` (the direction the ice moves towards, from the earth x axis
+/// towards y). Errors name the file and line.
+ice_drift_def load_ice_drift_table(const std::string& path);
 
 }  // namespace ihi

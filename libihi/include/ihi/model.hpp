@@ -204,6 +204,8 @@ struct model_def {
     ice_def ice;
     model_options options;
     initial_channel_def initial_channel;
+    /// Drift of the ice field (empty: still ice; docs/model.md §2.4).
+    ice_drift_def ice_drift;
     double dt = 0.01;   ///< time step [s]
     /// No ice at all: the ice loads are zero and the channel is never touched (open-water free
     /// manoeuvres, e.g. the KVLCC2 verification).

@@ -38,6 +38,8 @@ pose advance_pose(const pose& start, const twist& velocity, double tau);
 /// Straight ahead at constant speed from `start`: x = x0 + V t cos(psi0), y = y0 + V t sin(psi0).
 /// speed > 0 [m/s].
 std::shared_ptr<const motion> make_straight(double speed, pose start = {});
+/// A ship held at `start` (moored, or on DP): zero velocity; with drifting ice the ice moves past.
+std::shared_ptr<const motion> make_stationary(pose start = {});
 
 /// Backing (stern first) at constant speed: the ship moves along -x of its body frame.
 /// speed > 0 [m/s]; the body velocity is u = -speed.

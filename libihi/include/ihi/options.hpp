@@ -26,7 +26,8 @@ enum class option_kind {
 /// One model option.
 struct option_info {
     std::string key;     ///< member of model_options = key of the scenario's [options] table
-    std::string module;  ///< the part of the model that reads it: breaking, cusp_cycle, clearing, buoyancy, channel, free_manoeuvre
+    std::string module;  ///< the part of the model that reads it: breaking, cusp_cycle, clearing, buoyancy, channel,
+                         ///< free_manoeuvre
     option_kind kind = option_kind::number;
     /// Allowed range in file units (angles in degrees); for a choice, the index range.
     double lo = 0.0, hi = 0.0;

@@ -127,6 +127,14 @@ public:
     void set_ice(const ice_def& ice);
     /// The ice of the next step (the model's, completed, or the last set_ice()).
     const ice_def& ice() const noexcept;
+    /// From the next step on, the ice drifts at (vx, vy) [m/s] (earth frame), replacing the model's
+    /// drift law; the ice stays where it is now (docs/model.md §2.4). Speed at most 20 m/s.
+    void set_ice_drift(double vx, double vy);
+    /// The ice's drift velocity at the current step [m/s] (earth frame; 0 in still ice).
+    vec2 ice_drift() const noexcept;
+    /// How far the ice has moved since t = 0 [m] (earth frame): the channel is tracked in the
+    /// frame moved by it; channel() and channel_near() are in the earth frame.
+    vec2 ice_drift_offset() const noexcept;
     /// Mode 3 without a control law: the orders for the next step() (rate-limited and clamped
     /// to the rudder and propeller limits of the dynamics file). Angles [rad], rate [1/s].
     void set_controls(const controls& orders);

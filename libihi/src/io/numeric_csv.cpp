@@ -21,7 +21,7 @@ void csv_fail(const std::string& path, int line, const std::string& what) {
 }
 
 numeric_csv read_numeric_csv(const std::string& path, int columns, const std::string& empty_hint,
-                             const std::function<void(const std::string&)>& check_header) {
+                             const std::function<void(const std::string&)>& check_header, std::size_t min_rows) {
     std::ifstream in(path);
     if (!in) throw error(errc::io_error, io::cannot_open(path));
     numeric_csv out;
@@ -53,7 +53,7 @@ numeric_csv read_numeric_csv(const std::string& path, int columns, const std::st
         out.lines.push_back(ln);
     }
     out.last_line = ln;
-    if (out.rows.size() < 2) csv_fail(path, ln, "fewer than 2 data rows");
+    if (out.rows.size() < min_rows) csv_fail(path, ln, min_rows == 1 ? "no data rows" : fmt::format("fewer than {} data rows", min_rows));
     return out;
 }
 

@@ -21,8 +21,8 @@ struct numeric_csv {
 /// throws (csv_fail(path, 1, ...)) for a header it does not accept. Blank lines are skipped.
 /// Errors name the file and line: unreadable file (io_error), empty file (`empty_hint` says what
 /// the header should be), a cell that is not a finite number, a wrong column count, a time not
-/// after the previous row's, fewer than 2 data rows.
+/// after the previous row's, fewer than `min_rows` data rows.
 numeric_csv read_numeric_csv(const std::string& path, int columns, const std::string& empty_hint,
-                             const std::function<void(const std::string&)>& check_header);
+                             const std::function<void(const std::string&)>& check_header, std::size_t min_rows = 2);
 
 }  // namespace ihi::io

@@ -162,17 +162,27 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
                                       e.force, e.contact_length, static_cast<double>(static_cast<int>(e.mode))};
                 events.write(ev, 6);
             }
-        // Channel width candidates and the tail of the track.
-        if (k > 0) travelled += std::hypot(q.x - prev_pose.x, q.y - prev_pose.y);
-        prev_pose = q;
+        // Channel width candidates and the tail of the track, in the ice frame (where the channel
+        // is cut: the earth frame in still ice) with the velocity over the ice.
+        const vec2 off = sim.ice_drift_offset(), drift = sim.ice_drift();
+        const bool drifting = off.x != 0.0 || off.y != 0.0 || drift.x != 0.0 || drift.y != 0.0;
+        const pose qi = drifting ? pose{q.x - off.x, q.y - off.y, q.psi} : q;
+        twist vi = st.velocity;
+        if (drifting) {
+            const double cs = std::cos(q.psi), sn = std::sin(q.psi);
+            vi.u -= cs * drift.x + sn * drift.y;
+            vi.v -= cs * drift.y - sn * drift.x;
+        }
+        if (k > 0) travelled += std::hypot(qi.x - prev_pose.x, qi.y - prev_pose.y);
+        prev_pose = qi;
         if (t > tail_from) {
-            const double p[3] = {static_cast<double>(k), q.x, q.y};
+            const double p[3] = {static_cast<double>(k), qi.x, qi.y};
             tail.write(p, 3);
         }
-        if (travelled - last_sample >= seg_len && std::hypot(st.velocity.u, st.velocity.v) > 0.0) {
+        if (travelled - last_sample >= seg_len && std::hypot(vi.u, vi.v) > 0.0) {
             last_sample = travelled;
-            const double course = q.psi + std::atan2(st.velocity.v, st.velocity.u);
-            const double cand[5] = {static_cast<double>(k), travelled, t, q.x, q.y};
+            const double course = qi.psi + std::atan2(vi.v, vi.u);
+            const double cand[5] = {static_cast<double>(k), travelled, t, qi.x, qi.y};
             candidates.write(cand, 5);
             candidates.write(course);
         }
@@ -320,8 +330,18 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
     // (the channel is still being cut beside the hull): the candidates before the first row of
     // the tail within one waterline length of the final position.
     out.channel = sim.channel();
-    const geometry::channel_edges edges(out.channel);
-    const pose& final_pose = out.last.pose;
+    // In the ice frame, as the candidates: the earth-frame channel moved back by the ice's offset.
+    const vec2 off_end = sim.ice_drift_offset();
+    out.drift_offset_end = off_end;
+    std::vector<polygon_with_holes> in_ice = out.channel;
+    if (off_end.x != 0.0 || off_end.y != 0.0)
+        for (polygon_with_holes& p : in_ice) {
+            for (vec2& v : p.outer) v = {v.x - off_end.x, v.y - off_end.y};
+            for (ring& h : p.holes)
+                for (vec2& v : h) v = {v.x - off_end.x, v.y - off_end.y};
+        }
+    const geometry::channel_edges edges(in_ice);
+    const pose final_pose{out.last.pose.x - off_end.x, out.last.pose.y - off_end.y, out.last.pose.psi};
     double k_break = static_cast<double>(n_steps) + 1.0;
     tail.rewind();
     for (double p[3]; tail.read(p, 3);)

@@ -62,6 +62,7 @@ struct run_state {
     double mean_u = 0.0, mean_v = 0.0, mean_r = 0.0, mean_drift = 0.0;
     // First and last state, the time of the last row, the extent of the track.
     motion_sample first, last;
+    vec2 drift_offset_end{};  // how far the ice moved over the run [m] (earth frame)
     double t_last = 0.0;
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     // The track decimated to about 2000 rows (channel.json: t, x, y, psi) and 1000 rows (channel.svg: x, y).

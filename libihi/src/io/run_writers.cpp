@@ -51,6 +51,8 @@ timeseries_writer::timeseries_writer(const fs::path& path, const scenario& s) : 
     if (free_)
         h += ",rudder_rad,rudder_order_rad,propeller_rate_rps,propeller_order_rps,thrust_N,advance_ratio,"
              "X_hull_N,Y_hull_N,N_hull_Nm,X_propeller_N,Y_propeller_N,N_propeller_Nm,X_rudder_N,Y_rudder_N,N_rudder_Nm";
+    drift_ = !s.model.ice_drift.empty();
+    if (drift_) h += ",ice_vx_mps,ice_vy_mps,ice_dx_m,ice_dy_m";
     if (s.output.smoothing_s > 0.0) {
         smoother_ = std::make_unique<load_smoother>(s.output.smoothing_s, s.model.dt);
         for (const char* mod : {"breaking", "clearing", "buoyancy", "total"})
@@ -81,6 +83,10 @@ void timeseries_writer::row(const step_row& r) {
         line_ += fmt::format(",{},{},{},{},{},{},{},{},{}", num(ac.rudder), num(ac.order.rudder),
                              num(ac.propeller_rate), num(ac.order.propeller_rate), num(hy.thrust),
                              num(hy.advance_ratio), g(hy.hull), g(hy.propeller), g(hy.rudder));
+    }
+    if (drift_ && r.sim) {
+        const vec2 dv = r.sim->ice_drift(), dx = r.sim->ice_drift_offset();
+        line_ += fmt::format(",{},{},{},{}", num(dv.x), num(dv.y), num(dx.x), num(dx.y));
     }
     if (smoothed)
         line_ += fmt::format(",{},{},{},{}", g(smoothed->breaking), g(smoothed->clearing), g(smoothed->buoyancy),
@@ -284,7 +290,8 @@ void write_channel_svg(const fs::path& file, run_state& st, const model& m) {
     const double cx0 = xmin - cm, cx1 = xmax + cm, cy0 = ymin - cm, cy1 = ymax + cm;
     const double w = ymax - ymin, h = xmax - xmin;
     const double scale = 800.0 / std::max(w, h);
-    const double ml = 70, mt = 34, mb = 104;  // pixels
+    const bool drift = !m.def().ice_drift.empty();
+    const double ml = 70, mt = 34, mb = drift ? 122 : 104;  // pixels
     const double pw = w * scale, ph = h * scale;
     const double mr = std::max(20.0, 660.0 - ml - pw);  // room for the notes below a narrow channel
     auto PX = [&](double y) { return ml + (y - ymin) * scale; };
@@ -395,7 +402,9 @@ void write_channel_svg(const fs::path& file, run_state& st, const model& m) {
         };
         const auto [ax, ay] = earth(xe, -half);
         const auto [bx, by] = earth(xe, half);
-        vec2 a{ax, ay}, b{bx, by};
+        // Drifting ice carries its edge: drawn where the ice has moved it by the run's end.
+        const vec2 off = st.drift_offset_end;
+        vec2 a{ax + off.x, ay + off.y}, b{bx + off.x, by + off.y};
         if (clip_segment_to_box(a, b, cx0, cx1, cy0, cy1))
             out += fmt::format(
                 "<line class=\"ice-edge\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#000\" stroke-width=\"{}\" "
@@ -404,8 +413,30 @@ void write_channel_svg(const fs::path& file, run_state& st, const model& m) {
         double edge_heading = std::fmod(units::rad_to_deg(s0.pose.psi) + 90.0, 180.0);
         if (edge_heading < 0.0) edge_heading += 180.0;
         edge_note = fmt::format(
-            "dashed: initial ice edge, running {:.1f} deg / {:.1f} deg (across the initial heading {:.1f} deg)",
-            edge_heading, edge_heading + 180.0, units::rad_to_deg(s0.pose.psi));
+            "dashed: initial ice edge{}, running {:.1f} deg / {:.1f} deg (across the initial heading {:.1f} deg)",
+            drift ? " (moved with the ice)" : "", edge_heading, edge_heading + 180.0, units::rad_to_deg(s0.pose.psi));
+    }
+    // Drifting ice: an arrow from the hull along the final drift, 0.4 L long (direction only).
+    std::string drift_note;
+    if (drift) {
+        const ice_drift_def& dd = m.def().ice_drift;
+        const double vx = dd.vx.back(), vy = dd.vy.back(), sp = std::hypot(vx, vy);
+        if (sp > 0.0) {
+            const double ux = vx / sp, uy = vy / sp, len = 0.4 * L, hw = 0.06 * L;
+            const vec2 p0{q.x, q.y}, p1{q.x + len * ux, q.y + len * uy};
+            const vec2 tip{p1.x + hw * ux, p1.y + hw * uy};
+            const vec2 b1{p1.x - 0.6 * hw * uy, p1.y + 0.6 * hw * ux}, b2{p1.x + 0.6 * hw * uy, p1.y - 0.6 * hw * ux};
+            out += fmt::format(
+                "<g class=\"ice-drift\" fill=\"#e07000\" stroke=\"#e07000\"><line x1=\"{}\" y1=\"{}\" x2=\"{}\" "
+                "y2=\"{}\" stroke-width=\"{}\"/><path d=\"M{} {} L{} {} L{} {} Z\" stroke=\"none\"/></g>\n",
+                num(p0.y), num(-p0.x), num(p1.y), num(-p1.x), num(0.012 * L), num(tip.y), num(-tip.x), num(b1.y),
+                num(-b1.x), num(b2.y), num(-b2.x));
+        }
+        double dir = units::rad_to_deg(std::atan2(vy, vx));
+        if (dir < 0.0) dir += 360.0;
+        drift_note = fmt::format(
+            "orange: ice drift at the end, {:.3g} m/s towards {:.1f} deg; the ice moved ({:.3g}, {:.3g}) m over the run", sp,
+            dir, st.drift_offset_end.x, st.drift_offset_end.y);
     }
     out += "</svg>\n";
     out += fmt::format(
@@ -416,6 +447,9 @@ void write_channel_svg(const fs::path& file, run_state& st, const model& m) {
     if (!edge_note.empty())
         out += fmt::format("<text class=\"ice-edge-note\" x=\"{:.1f}\" y=\"{:.1f}\" fill=\"#222\">{}</text>\n", ml,
                            mt + ph + 90, edge_note);
+    if (!drift_note.empty())
+        out += fmt::format("<text class=\"ice-drift-note\" x=\"{:.1f}\" y=\"{:.1f}\" fill=\"#222\">{}</text>\n", ml,
+                           mt + ph + 108, drift_note);
     out += "</svg>\n";
     os << out;
     os.flush();
@@ -471,6 +505,15 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                 {"friction", ice.friction},
                 {"characteristic_length_m", characteristic_length(ice)},
                 {"croasdale_line_load_Npm", croasdale_line_load(ice)}};
+    if (!s.model.ice_drift.empty()) {
+        const ice_drift_def& d = s.model.ice_drift;
+        j["ice_field"] = {{"drift",
+                           {{"samples", d.t.size()},
+                            {"first_velocity_mps", {d.vx.front(), d.vy.front()}},
+                            {"last_velocity_mps", {d.vx.back(), d.vy.back()}},
+                            {"offset_at_end_m", {st.drift_offset_end.x, st.drift_offset_end.y}},
+                            {"frame", "earth; the channel moves with the ice (docs/model.md §2.4)"}}}};
+    }
     // The [options] table of the run, key for key as a scenario takes it (ihi/options.hpp).
     nlohmann::json opts = nlohmann::json::object();
     for (const option_info& d : model_option_table()) {

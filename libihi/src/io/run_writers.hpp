@@ -31,6 +31,7 @@ private:
     std::string line_;
     int every_ = 1;
     bool free_ = false;
+    bool drift_ = false;  // the ice drifts: its velocity and offset are columns
     std::unique_ptr<load_smoother> smoother_;  // [output] smoothing_s > 0
 };
 

@@ -68,7 +68,7 @@ void read_ice(io::table_reader& t, ice_def& ice, bool& open_water) {
     t.finish();
 }
 
-const std::vector<std::string> motion_types{"straight", "backing", "constant_radius", "pure_sway", "pure_yaw", "star", "table", "sequence"};
+const std::vector<std::string> motion_types{"straight", "backing", "constant_radius", "pure_sway", "pure_yaw", "star", "table", "sequence", "stationary"};
 const std::vector<std::string> free_types{"turning_circle", "zigzag", "self_propelled", "controls"};
 
 // A free manoeuvre from the [manoeuvre] table: control law and start.
@@ -177,6 +177,8 @@ std::shared_ptr<const motion> read_motion(io::table_reader& t, const fs::path& b
         m = guarded("ramp", [&] { return make_star(d, start); });
     } else if (type == "table") {
         m = load_motion_table(io::input_file(t, "file", base.string()), start);
+    } else if (type == "stationary") {
+        m = make_stationary(start);
     } else {  // sequence
         const toml::array* legs = t.optional_array("leg");
         if (!legs || legs->empty()) t.fail("leg", "missing [[manoeuvre.leg]] tables (allowed: one or more legs)");
@@ -277,6 +279,26 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
         s.model.initial_channel.open_water_extent = ch->number_or("open_water_extent", {1.0, 100.0}, 2.0);
         ch->finish();
     }
+    // [ice_field]: the ice's drift (docs/model.md §2.4), constant or a table over time.
+    if (auto f = r.optional_table("ice_field")) {
+        const toml::node* v = f->raw().get("drift_velocity_mps");
+        const bool table = f->raw().get("drift_table") != nullptr;
+        if (v && table) f->fail_node(*v, "drift_velocity_mps", "given with drift_table (allowed: one of them)");
+        if (v) {
+            const toml::array* a = v->as_array();
+            if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+                f->fail_node(*v, "drift_velocity_mps", "expected [vx, vy] in m/s (earth frame)");
+            const double vx = (*a)[0].value<double>().value_or(0.0), vy = (*a)[1].value<double>().value_or(0.0);
+            if (!std::isfinite(vx) || !std::isfinite(vy) || std::hypot(vx, vy) > 20.0)
+                f->fail_node(*v, "drift_velocity_mps", fmt::format("({:g}, {:g}) m/s (allowed: finite, speed <= 20 m/s)", vx, vy));
+            f->optional_array("drift_velocity_mps");  // read
+            s.model.ice_drift = {{0.0}, {vx}, {vy}};
+        }
+        if (table) s.model.ice_drift = load_ice_drift_table(io::input_file(*f, "drift_table", base.string()));
+        f->finish();
+        if (s.model.open_water && !s.model.ice_drift.empty())
+            io::fail_at(path, f->raw().source(), "ice_field", "an open-water scenario has no ice to drift (allowed: remove [ice_field] or ice.open_water)");
+    }
     // [simulation]
     io::table_reader sim = r.table("simulation");
     const toml::source_region sim_where = sim.raw().source();
@@ -300,14 +322,17 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
     const bool is_free = type_s && std::find(free_types.begin(), free_types.end(), *type_s) != free_types.end();
     if (type_s && !is_free && std::find(motion_types.begin(), motion_types.end(), *type_s) == motion_types.end())
         mn.fail_node(*type_node, "type", fmt::format("'{}' is not a valid choice (allowed: straight, backing, constant_radius, pure_sway, pure_yaw, "
-                                                     "star, table, sequence; free: turning_circle, zigzag, self_propelled, controls)", *type_s));
+                                                     "star, table, sequence, stationary; free: turning_circle, zigzag, self_propelled, controls)", *type_s));
     if (is_free) {
         mn.optional_choice("type", free_types);
         s.free = read_free(mn, *type_s, base, s.model, start);
     } else {
         s.manoeuvre = read_motion(mn, base, start);
     }
-    const double V = nominal_speed(s);
+    // The entry transient is the hull's advance into the ice: the ship's speed, or a
+    // stationary ship's speed over the drifting ice.
+    double V = nominal_speed(s);
+    if (!(V > 0.0) && !s.model.ice_drift.empty()) V = std::hypot(s.model.ice_drift.vx.front(), s.model.ice_drift.vy.front());
     // [output]
     const double L = s.model.hull.length;
     s.output.steady_from = V > 0 ? (1.5 * L + s.model.initial_channel.edge_gap + s.model.initial_channel.dock_length) / V : 0.0;
@@ -417,6 +442,10 @@ void validate_scenario(const scenario& s) {
         const auto v = s.manoeuvre->sample(s.duration * i / 256.0).velocity;
         vmax = std::max(vmax, std::hypot(std::abs(v.u) + std::abs(v.r) * 0.5 * m->max_beam(), std::abs(v.v) + std::abs(v.r) * half_len));
     }
+    double drift_max = 0.0;  // the hull moves over the ice at up to its speed plus the ice's
+    for (std::size_t i = 0; i < s.model.ice_drift.t.size(); ++i)
+        drift_max = std::max(drift_max, std::hypot(s.model.ice_drift.vx[i], s.model.ice_drift.vy[i]));
+    vmax += drift_max;
     const double jump = vmax * m->dt();
     if (jump > m->mean_segment_length())
         throw error(errc::invalid_input,

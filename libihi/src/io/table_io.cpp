@@ -9,6 +9,7 @@
 
 #include "ihi/dynamics.hpp"
 #include "ihi/error.hpp"
+#include "ihi/ice.hpp"
 #include "ihi/motion.hpp"
 #include "ihi/units.hpp"
 #include "io/numeric_csv.hpp"
@@ -20,20 +21,31 @@ std::shared_ptr<const motion> load_motion_table(const std::string& path, pose st
     auto fail = [&](int ln, const std::string& what) { io::csv_fail(path, ln, what); };
     bool poses = false;
     double ang = 1.0;
-    const io::numeric_csv csv = io::read_numeric_csv(path, 4, "t_s,x_m,y_m,psi_rad or t_s,u_mps,v_mps,r_radps", [&](const std::string& line) {
-        if (line == "t_s,x_m,y_m,psi_rad") poses = true;
-        else if (line == "t_s,x_m,y_m,psi_deg") { poses = true; ang = units::pi / 180.0; }
-        else if (line == "t_s,u_mps,v_mps,r_radps") poses = false;
-        else if (line == "t_s,u_mps,v_mps,r_degps") ang = units::pi / 180.0;
-        else fail(1, "header '" + line + "' (allowed: t_s,x_m,y_m,psi_rad | t_s,x_m,y_m,psi_deg | t_s,u_mps,v_mps,r_radps | t_s,u_mps,v_mps,r_degps)");
-    });
+    const io::numeric_csv csv =
+        io::read_numeric_csv(path, 4, "t_s,x_m,y_m,psi_rad or t_s,u_mps,v_mps,r_radps", [&](const std::string& line) {
+            if (line == "t_s,x_m,y_m,psi_rad")
+                poses = true;
+            else if (line == "t_s,x_m,y_m,psi_deg") {
+                poses = true;
+                ang = units::pi / 180.0;
+            } else if (line == "t_s,u_mps,v_mps,r_radps")
+                poses = false;
+            else if (line == "t_s,u_mps,v_mps,r_degps")
+                ang = units::pi / 180.0;
+            else
+                fail(1, "header '" + line +
+                            "' (allowed: t_s,x_m,y_m,psi_rad | t_s,x_m,y_m,psi_deg | t_s,u_mps,v_mps,r_radps | "
+                            "t_s,u_mps,v_mps,r_degps)");
+        });
     std::vector<double> t;
     std::vector<pose> q;
     std::vector<twist> nu;
     for (const auto& v : csv.rows) {
         t.push_back(v[0]);
-        if (poses) q.push_back({v[1], v[2], v[3] * ang});
-        else nu.push_back({v[1], v[2], v[3] * ang});
+        if (poses)
+            q.push_back({v[1], v[2], v[3] * ang});
+        else
+            nu.push_back({v[1], v[2], v[3] * ang});
     }
     try {
         if (poses) {
@@ -71,11 +83,44 @@ std::shared_ptr<const control_law> load_control_table(const std::string& path) {
     for (std::size_t i = 0; i < csv.rows.size(); ++i) {
         const auto& v = csv.rows[i];
         if (std::abs(v[1] * ka) > units::pi / 2)
-            io::csv_fail(path, csv.lines[i], fmt::format("column 2: {:g} is out of range (allowed: [-90, 90] deg)", v[1]));
+            io::csv_fail(path, csv.lines[i],
+                         fmt::format("column 2: {:g} is out of range (allowed: [-90, 90] deg)", v[1]));
         t.push_back(v[0]);
         rows.push_back({v[1] * ka, v[2] * kn});
     }
     return make_control_table(std::move(t), std::move(rows));
+}
+
+ice_drift_def load_ice_drift_table(const std::string& path) {
+    bool polar = false;
+    const io::numeric_csv csv = io::read_numeric_csv(path, 3, "t_s,vx_mps,vy_mps or t_s,speed_mps,direction_deg", [&](const std::string& line) {
+        if (line == "t_s,vx_mps,vy_mps") polar = false;
+        else if (line == "t_s,speed_mps,direction_deg") polar = true;
+        else io::csv_fail(path, 1, "header '" + line + "' (allowed: t_s,vx_mps,vy_mps | t_s,speed_mps,direction_deg)");
+    }, 1);  // one row: a constant drift
+    ice_drift_def d;
+    for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+        const auto& v = csv.rows[i];
+        d.t.push_back(v[0]);
+        if (polar) {
+            if (v[1] < 0.0) io::csv_fail(path, csv.lines[i], fmt::format("column 2: speed {:g} m/s (allowed: >= 0)", v[1]));
+            const double a = units::deg_to_rad(v[2]);
+            d.vx.push_back(v[1] * std::cos(a));
+            d.vy.push_back(v[1] * std::sin(a));
+        } else {
+            d.vx.push_back(v[1]);
+            d.vy.push_back(v[2]);
+        }
+    }
+    try {
+        validate_ice_drift(d, "drift table");
+    } catch (const error& e) {
+        // A sample (error field `row`) is reported at its line of the file.
+        if (e.row() > 0 && static_cast<std::size_t>(e.row()) <= csv.lines.size())
+            io::csv_fail(path, csv.lines[static_cast<std::size_t>(e.row() - 1)], e.problem());
+        throw;
+    }
+    return d;
 }
 
 }  // namespace ihi

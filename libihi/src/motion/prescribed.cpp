@@ -428,6 +428,10 @@ std::shared_ptr<const motion> make_straight(double speed, pose start) {
     return std::make_shared<straight_line>(speed, start, "straight");
 }
 
+std::shared_ptr<const motion> make_stationary(pose start) {
+    return std::make_shared<straight_line>(0.0, start, "stationary");
+}
+
 std::shared_ptr<const motion> make_backing(double speed, pose start) {
     check_speed(speed);
     return std::make_shared<straight_line>(-speed, start, "backing");

@@ -21,7 +21,7 @@
 extern "C" {
 #endif
 
-#define IHI_C_API_VERSION 5
+#define IHI_C_API_VERSION 6
 
 typedef enum ihi_status {
     IHI_OK = 0,
@@ -174,6 +174,13 @@ IHI_C_API ihi_status ihi_sim_get_channel(const ihi_sim* sim, double x, double y,
  * IHI_ERR_ILLEGAL_STATE on an open-water model. get: the ice in use, completed. */
 IHI_C_API ihi_status ihi_sim_set_ice(ihi_sim* sim, const ihi_ice* ice);
 IHI_C_API ihi_status ihi_sim_get_ice(const ihi_sim* sim, ihi_ice* ice);
+/* Drifting ice (API version 6): from the next step on the ice moves at (vx, vy) m/s in the earth
+ * frame, replacing the model's drift; the channel moves with it and the loads come from the hull's
+ * motion relative to the ice. IHI_ERR_INVALID_INPUT for non-finite values or speeds above 20 m/s,
+ * IHI_ERR_ILLEGAL_STATE on an open-water model. get: the drift velocity [m/s] and how far the ice
+ * has moved since t = 0 [m], earth frame (any pointer may be NULL). */
+IHI_C_API ihi_status ihi_sim_set_ice_drift(ihi_sim* sim, double vx, double vy);
+IHI_C_API ihi_status ihi_sim_get_ice_drift(const ihi_sim* sim, double* vx, double* vy, double* dx, double* dy);
 
 /* Save / restore the whole state (channel, pose, step index, loads): continuing from a restored
  * state is bit-identical. A state restores into the simulation it came from or into another one

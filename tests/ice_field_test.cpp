@@ -1,0 +1,203 @@
+// Drifting ice (docs/model.md §2.4): the channel is tracked in the frame that moves with the ice,
+// and every load comes from the hull's motion relative to the ice. Galilean invariance, the
+// stationary manoeuvre, host drift, save/restore, the free ship pushed by the ice, bad tables.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "ihi/ihi.hpp"
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+using namespace ihi;
+
+namespace {
+
+void expect_close(const run_result& a, const run_result& b, double rel, const char* what) {
+    const double scale = std::abs(a.total.X.mean) + 1.0;  // N: the loads' own size
+    EXPECT_NEAR(a.total.X.mean, b.total.X.mean, rel * std::abs(a.total.X.mean)) << what;
+    EXPECT_NEAR(a.total.Y.mean, b.total.Y.mean, rel * std::max(std::abs(a.total.Y.mean), 1e-3 * scale)) << what;
+    EXPECT_NEAR(a.total.N.mean, b.total.N.mean, rel * std::max(std::abs(a.total.N.mean), 1e-3 * scale)) << what;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+    const fs::path p = fs::temp_directory_path() / name;
+    std::ofstream(p) << text;
+    return p.string();
+}
+
+std::string message_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const error& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+}  // namespace
+
+// A ship at V in still ice and a ship held still in ice drifting at -V are the same motion
+// relative to the ice: the hull's pose in the ice frame is V t in both (0 - (-V t)), its velocity
+// over the ice (V, 0, 0). Measured: the means agree to the last bit; asserted to 1e-9.
+TEST(IceDrift, StationaryShipInDriftingIceEqualsAShipUnderWayInStillIce) {
+    const scenario moving = test::straight_scenario(0.3, 24.0, 12.0);
+    scenario held = moving;
+    held.manoeuvre = make_stationary();
+    held.model.ice_drift = {{0.0}, {-0.3}, {0.0}};
+    const run_result a = run_scenario(moving), b = run_scenario(held);
+    ASSERT_LT(a.total.X.mean, -50.0);  // breaking ice: a real load to compare
+    expect_close(a, b, 1e-9, "straight");
+    EXPECT_NEAR(a.channel_width_mean, b.channel_width_mean, 1e-9 * a.channel_width_mean);
+}
+
+// The turn: a ship on a 10 m circle at 0.3 m/s in still ice, against a ship that yaws in place at
+// the same rate (pose table x = y = 0, psi = omega t) in ice whose drift is minus the circling
+// ship's earth velocity, V (cos psi, sin psi), tabulated every step. The ice carries no rotation,
+// so the yaw stays the ship's; in the ice frame the held ship's position is -D(t) = the circle's
+// p(t) - p(0) (the table's trapezoid offsets differ from the arc by ~(omega dt)^2 R / 12 = 1e-8 m).
+TEST(IceDrift, YawingInPlaceInTurningDriftEqualsATurnInStillIce) {
+    const double V = 0.3, R = 10.0, T = 50.0, dt = 0.01, omega = V / R;
+    scenario turn = test::straight_scenario(V, T, 25.0);
+    turn.manoeuvre = make_constant_radius(V, R, 0.0, turn_direction::starboard);
+    scenario held = turn;
+    held.manoeuvre = make_pose_table({0.0, T}, {pose{0.0, 0.0, 0.0}, pose{0.0, 0.0, omega * T}});
+    ice_drift_def d;
+    for (int i = 0; i * dt <= T + 1e-9; ++i) {
+        const double t = i * dt, psi = omega * t;
+        d.t.push_back(t), d.vx.push_back(-V * std::cos(psi)), d.vy.push_back(-V * std::sin(psi));
+    }
+    held.model.ice_drift = d;
+    const run_result a = run_scenario(turn), b = run_scenario(held);
+    ASSERT_GT(std::abs(a.total.Y.mean), 10.0);  // a real sway load in the turn
+    std::printf("R = 10 m turn: X %.6g / %.6g N, Y %.6g / %.6g N, N %.6g / %.6g N m (still ice / drifting ice)\n",
+                a.total.X.mean, b.total.X.mean, a.total.Y.mean, b.total.Y.mean, a.total.N.mean, b.total.N.mean);
+    expect_close(a, b, 0.01, "R = 10 m turn");
+}
+
+// A drift of zero is still ice: the same loads to the last bit.
+TEST(IceDrift, ZeroDriftIsStillIce) {
+    const scenario still = test::straight_scenario(0.3, 16.0, 8.0);
+    scenario zero = still;
+    zero.model.ice_drift = {{0.0, 5.0}, {0.0, 0.0}, {0.0, 0.0}};
+    const run_result a = run_scenario(still), b = run_scenario(zero);
+    EXPECT_EQ(a.total.X.mean, b.total.X.mean);
+    EXPECT_EQ(a.total.Y.mean, b.total.Y.mean);
+    EXPECT_EQ(a.total.N.mean, b.total.N.mean);
+}
+
+// The channel moves with the ice: the held ship's channel (earth frame) is the moving ship's
+// channel moved by the ice's offset, -V t along x.
+TEST(IceDrift, TheChannelMovesWithTheIce) {
+    const scenario s = test::straight_scenario(0.3, 10.0, 5.0);
+    const auto m = make_model(s.model);
+    model_def dd = s.model;
+    dd.ice_drift = {{0.0}, {-0.3}, {0.0}};
+    const auto md = make_model(dd);
+    simulation moving(m, s.manoeuvre), held(md, make_stationary());
+    for (int k = 0; k < 800; ++k) moving.step(), held.step();
+    const vec2 off = held.ice_drift_offset();
+    EXPECT_NEAR(off.x, -0.3 * 8.0, 1e-12);
+    EXPECT_EQ(off.y, 0.0);
+    EXPECT_EQ(held.ice_drift().x, -0.3);
+    EXPECT_NEAR(held.channel_area(), moving.channel_area(), 1e-9 * moving.channel_area());
+    const auto a = moving.channel(), b = held.channel();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].outer.size(), b[i].outer.size());
+        for (std::size_t j = 0; j < a[i].outer.size(); ++j) {
+            EXPECT_NEAR(b[i].outer[j].x, a[i].outer[j].x + off.x, 1e-9);
+            EXPECT_NEAR(b[i].outer[j].y, a[i].outer[j].y, 1e-9);
+        }
+    }
+    // channel_near takes earth coordinates: around the held ship's bow.
+    EXPECT_FALSE(held.channel_near(0.0, 0.0, 0.5).empty());
+}
+
+// A host sets the drift between steps: the ice keeps its place and moves on at the new velocity;
+// the state carries it (save/restore and the byte buffer continue bit for bit).
+TEST(IceDrift, HostDriftIsContinuousAndSavedWithTheState) {
+    const scenario s = test::straight_scenario(0.3, 10.0, 5.0);
+    const auto m = make_model(s.model);
+    simulation sim(m, make_stationary());
+    EXPECT_EQ(sim.ice_drift().x, 0.0);
+    sim.set_ice_drift(-0.3, 0.0);
+    for (int k = 0; k < 300; ++k) sim.step();
+    EXPECT_NEAR(sim.ice_drift_offset().x, -0.9, 1e-12);
+    sim.set_ice_drift(-0.2, 0.05);
+    const simulation_state saved = sim.save_state();
+    const std::vector<std::uint8_t> bytes = saved.serialize();
+    for (int k = 0; k < 100; ++k) sim.step();
+    EXPECT_NEAR(sim.ice_drift_offset().x, -0.9 - 0.2, 1e-12);
+    EXPECT_NEAR(sim.ice_drift_offset().y, 0.05, 1e-12);
+    const force_breakdown f = sim.forces();
+    const vec2 off = sim.ice_drift_offset();
+    sim.restore_state(sim.deserialize_state(bytes.data(), bytes.size()));
+    EXPECT_NEAR(sim.ice_drift_offset().x, -0.9, 1e-12);  // back at the saved step
+    for (int k = 0; k < 100; ++k) sim.step();
+    EXPECT_EQ(sim.forces().total.X, f.total.X);
+    EXPECT_EQ(sim.forces().total.Y, f.total.Y);
+    EXPECT_EQ(sim.ice_drift_offset().x, off.x);
+    EXPECT_EQ(sim.ice_drift_offset().y, off.y);
+    EXPECT_THROW(sim.set_ice_drift(std::nan(""), 0.0), error);
+    EXPECT_THROW(sim.set_ice_drift(30.0, 0.0), error);
+}
+
+// A free ship without propulsion, at rest, in ice drifting onto its bow: the ice pushes it astern
+// (the work-limited coupling judges the ice power with the velocity over the ice), and it never
+// moves faster than the ice.
+TEST(IceDrift, AnUnpoweredShipDriftsWithTheIce) {
+    scenario s = load_scenario(test::source_path("validation/free/terry_fox_self_propelled_40mm.toml"),
+                               {{"manoeuvre.speed", "0"}, {"manoeuvre.rpm", "0"}, {"manoeuvre.duration", "30"}});
+    s.model.ice_drift = {{0.0}, {-0.3}, {0.0}};
+    s.output.steady_from = 20.0;
+    const run_record r = run_scenario_recorded(s);
+    const double u_end = r.series.back().state.velocity.u;
+    EXPECT_LT(r.result.total.X.mean, -1.0);  // the ice pushes astern
+    EXPECT_LT(u_end, -0.01);                 // and the ship moves with it
+    // ... and not faster than the ice (over a step the coupling lets it overshoot by rounding only):
+    // carried at nearly the ice's speed, the water's drag balanced by the ice at a small relative speed.
+    EXPECT_GT(u_end, -0.3 - 1e-6);
+}
+
+TEST(IceDrift, BadDriftTablesNameTheFileAndLine) {
+    const std::string ok = write_temp("ihi_drift_ok.csv", "t_s,speed_mps,direction_deg\n0,0.1,180\n60,0.1,90\n");
+    const ice_drift_def d = load_ice_drift_table(ok);
+    ASSERT_EQ(d.t.size(), 2u);
+    EXPECT_NEAR(d.vx[0], -0.1, 1e-15);  // towards 180 deg: -x
+    EXPECT_NEAR(d.vy[1], 0.1, 1e-15);   // towards 90 deg: +y
+    const std::string back = write_temp("ihi_drift_back.csv", "t_s,vx_mps,vy_mps\n0,0,0\n5,0.1,0\n4,0.1,0\n");
+    EXPECT_NE(message_of([&] { load_ice_drift_table(back); }).find(back + ":4:"), std::string::npos)
+        << message_of([&] { load_ice_drift_table(back); });
+    EXPECT_NE(message_of([&] { load_ice_drift_table(back); }).find("strictly increasing"), std::string::npos);
+    const std::string head = write_temp("ihi_drift_head.csv", "t,vx,vy\n0,0,0\n");
+    EXPECT_NE(message_of([&] { load_ice_drift_table(head); }).find("allowed: t_s,vx_mps,vy_mps | t_s,speed_mps,direction_deg"),
+              std::string::npos);
+    const std::string fast = write_temp("ihi_drift_fast.csv", "t_s,vx_mps,vy_mps\n0,25,0\n");
+    EXPECT_NE(message_of([&] { load_ice_drift_table(fast); }).find("speed <= 20 m/s"), std::string::npos);
+    // In a scenario: one of the two keys, and no drift in open water.
+    const std::string base = test::source_path("validation/ice_field/stationary_drift_v030.toml");
+    EXPECT_NE(message_of([&] { load_scenario(base, {{"ice_field.drift_table", "\"x.csv\""}}); }).find("given with drift_table"),
+              std::string::npos);
+    EXPECT_NE(message_of([&] { load_scenario(base, {{"ice_field.drift_velocity_mps", "[1.0]"}}); }).find("expected [vx, vy]"),
+              std::string::npos);
+    model_def m = test::straight_scenario().model;
+    m.ice_drift = {{0.0, 1.0}, {0.0}, {0.0, 0.0}};
+    EXPECT_NE(message_of([&] { make_model(m); }).find("ice_field.drift: 2 times, 1 x"), std::string::npos);
+}
+
+// The scenario files of validation/ice_field: the held ship equals straight_v030 (the file
+// reader's path to the same invariance), and in the turned drift the ice comes from port, so the
+// sway load pushes to starboard and exceeds the surge load.
+TEST(IceDrift, ScenarioFilesOfTheValidationFolder) {
+    const run_result held = run_scenario(load_scenario(test::source_path("validation/ice_field/stationary_drift_v030.toml")));
+    const run_result moving = run_scenario(load_scenario(test::source_path("validation/terry_fox/straight_v030.toml")));
+    expect_close(moving, held, 1e-9, "stationary_drift_v030 vs straight_v030");
+    const run_result turned = run_scenario(load_scenario(test::source_path("validation/ice_field/station_keeping_drift_turn.toml")));
+    EXPECT_GT(turned.total.Y.mean, 0.0);
+    EXPECT_GT(turned.total.Y.mean, 5.0 * std::abs(turned.total.X.mean));
+}
