@@ -200,4 +200,74 @@ TEST(IceDrift, ScenarioFilesOfTheValidationFolder) {
     const run_result turned = run_scenario(load_scenario(test::source_path("validation/ice_field/station_keeping_drift_turn.toml")));
     EXPECT_GT(turned.total.Y.mean, 0.0);
     EXPECT_GT(turned.total.Y.mean, 5.0 * std::abs(turned.total.X.mean));
+    // The escort case: past the icebreaker's channel, the straight-ahead resistance again.
+    const run_result escort = run_scenario(load_scenario(test::source_path("validation/ice_field/escort_channel.toml")));
+    EXPECT_NEAR(escort.total.X.mean, moving.total.X.mean, 0.02 * std::abs(moving.total.X.mean));
+}
+
+// Existing channels (docs/model.md §2.5): open water from t = 0.
+TEST(ExistingChannel, FollowingAPreviousRunsChannelBreaksNothingUntilItsEnd) {
+    const scenario first = test::straight_scenario(0.3, 24.0, 12.0);
+    const fs::path dir = fs::temp_directory_path() / "ihi_first_ship";
+    fs::remove_all(dir);
+    const run_result a = run_scenario_to_directory(first, dir.string());
+    scenario second = first;
+    second.duration = 30.0;  // and on, 1.8 m into intact ice beyond the old channel
+    second.model.initial_channel.existing = load_channel_file((dir / "channel.json").string());
+    const run_record b = run_scenario_recorded(second);
+    // The first ship's channel ends where its waterline was last absorbed, less than one update
+    // distance (0.5 segment, 0.03 m, 0.1 s) behind its final position: up to then, nothing.
+    std::size_t zero = 0, after = 0;
+    for (const run_sample& r : b.series) {
+        if (r.t <= 24.0 - 0.2) {
+            EXPECT_EQ(r.forces.total.X, 0.0) << "t = " << r.t;
+            EXPECT_EQ(r.forces.total.Y, 0.0) << "t = " << r.t;
+            ++zero;
+        } else if (r.forces.breaking.X != 0.0) {
+            // Past the old channel's end the bow meets intact ice and breaks at once at the
+            // steady straight-ahead load of the first run (the bow's edge is the same).
+            EXPECT_NEAR(r.forces.breaking.X, a.breaking.X.mean, 1e-6 * std::abs(a.breaking.X.mean)) << "t = " << r.t;
+            ++after;
+        }
+    }
+    EXPECT_GT(zero, 2300u);
+    EXPECT_GT(after, 0u);
+    fs::remove_all(dir);
+}
+
+TEST(ExistingChannel, AShipInAChannelWiderThanItsBeamBreaksNothingAndBreaksAgainBeyondIt) {
+    scenario s = test::straight_scenario(0.3, 60.0, 12.0);
+    const double B = make_model(s.model)->max_beam(), L = s.model.hull.length;
+    s.model.initial_channel.existing = channel_along_track({{-10.0, 0.0}, {8.0, 0.0}}, 1.5 * B);
+    const run_record r = run_scenario_recorded(s);
+    const run_result still = run_scenario(test::straight_scenario(0.3, 60.0, 20.0));
+    // The stem (1.9 m ahead of the centre of mass) leaves the channel's rounded end
+    // (8 m + 0.75 B) at x = 6.7 m, t = 22.4 s: nothing before, the straight-ahead load one
+    // waterline length later.
+    double late = 0.0;
+    std::size_t n = 0;
+    for (const run_sample& q : r.series) {
+        if (q.state.pose.x + 1.9 < 8.0) {
+            EXPECT_EQ(q.forces.total.X, 0.0) << "t = " << q.t;
+        }
+        if (q.state.pose.x - L > 8.0 + B) late += q.forces.total.X, ++n;
+    }
+    ASSERT_GT(n, 100u);
+    EXPECT_NEAR(late / static_cast<double>(n), still.total.X.mean, 0.02 * std::abs(still.total.X.mean));
+    EXPECT_THROW(channel_along_track({}, 1.0), error);
+    EXPECT_THROW(channel_along_track({{0.0, 0.0}}, 0.0), error);
+}
+
+TEST(ExistingChannel, BadChannelFilesAreRefusedWithTheReason) {
+    const std::string notjson = write_temp("ihi_ch_bad.json", "{ nope");
+    EXPECT_NE(message_of([&] { load_channel_file(notjson); }).find("not a channel.json of ihi"), std::string::npos);
+    const std::string other = write_temp("ihi_ch_other.json", "{\"a\": 1}");
+    EXPECT_NE(message_of([&] { load_channel_file(other); }).find("expected an object with \"frame\""), std::string::npos);
+    const std::string holes = write_temp(
+        "ihi_ch_holes.json",
+        "{\"frame\": \"earth\", \"channel\": [{\"outer\": [[0,0],[4,0],[4,4],[0,4]], \"holes\": [[[1,1],[1,2],[2,2],[2,1]]]}]}");
+    EXPECT_NE(message_of([&] { load_channel_file(holes); }).find("1 island(s) of intact ice"), std::string::npos);
+    model_def m = test::straight_scenario().model;
+    m.initial_channel.existing = {{{0.0, 0.0}, {1.0, 1.0}, {1.0, 0.0}, {0.0, 1.0}}};  // a bow tie
+    EXPECT_NE(message_of([&] { make_model(m); }).find("ice_field.channel: polygon 1 of 1"), std::string::npos);
 }

@@ -111,6 +111,30 @@ model::model(model_def def, construct_key) : def_(std::move(def)) {
     constants_ = std::make_shared<const detail::model_constants>(detail::make_model_constants(*this));
 }
 
+std::vector<ring> channel_along_track(const std::vector<vec2>& track, double width) {
+    if (track.empty() || !(width > 0.0) || !std::isfinite(width))
+        throw error(errc::invalid_input, fmt::format("channel along a track: {} points, width {:g} m (allowed: >= 1 point, width > 0 m)",
+                                                     track.size(), width));
+    const double h = 0.5 * width;
+    std::vector<ring> out;
+    for (std::size_t i = 0; i < track.size(); ++i) {
+        const vec2 p = track[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y))
+            throw error(errc::invalid_input, fmt::format("channel along a track: point {} is not finite", i + 1));
+        ring disc;  // 32-gon of radius h / cos(pi / 32): it contains the circle
+        const double rr = h / std::cos(units::pi / 32.0);
+        for (int k = 0; k < 32; ++k) disc.push_back({p.x + rr * std::cos(2.0 * units::pi * k / 32.0), p.y + rr * std::sin(2.0 * units::pi * k / 32.0)});
+        out.push_back(disc);
+        if (i == 0) continue;
+        const vec2 a = track[i - 1];
+        const double dx = p.x - a.x, dy = p.y - a.y, len = std::hypot(dx, dy);
+        if (!(len > 0.0)) continue;
+        const double nx = -dy / len * h, ny = dx / len * h;  // left normal x half width
+        out.push_back({{a.x - nx, a.y - ny}, {p.x - nx, p.y - ny}, {p.x + nx, p.y + ny}, {a.x + nx, a.y + ny}});
+    }
+    return out;
+}
+
 namespace detail {
 
 // Turns to the right up to this [rad] still count as straight when deciding whether the
@@ -152,6 +176,16 @@ std::shared_ptr<const model> make_model(model_def def) {
     if (!std::isfinite(c.dock_length) || c.dock_length < 0.0) throw error(errc::invalid_input, "model: channel.dock_length_m: must be >= 0");
     if (!std::isfinite(c.open_water_extent) || c.open_water_extent < 1.0 || c.open_water_extent > 100.0)
         throw error(errc::invalid_input, "model: channel.open_water_extent: must be in [1, 100] ship lengths");
+    for (std::size_t i = 0; i < c.existing.size(); ++i) {
+        const ring& r = c.existing[i];
+        bool finite = r.size() >= 3;
+        for (const vec2& p : r) finite = finite && std::isfinite(p.x) && std::isfinite(p.y);
+        if (!finite || !geometry::is_simple(r) || std::abs(geometry::signed_area(r)) <= 0.0)
+            throw error(errc::invalid_input,
+                        fmt::format("model: ice_field.channel: polygon {} of {} ({} vertices) is not a simple polygon of finite "
+                                    "points with an area (allowed: >= 3 vertices, no self-crossings)",
+                                    i + 1, c.existing.size(), r.size()));
+    }
     validate_ice_drift(def.ice_drift);
     if (!def.ice_drift.empty() && def.open_water)
         throw error(errc::invalid_input, "model: ice_field.drift: an open-water model has no ice to drift");

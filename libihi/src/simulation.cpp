@@ -287,6 +287,9 @@ struct simulation::impl {
             const double half = 0.5 * m.max_beam();
             out.push_back(box(std::min(x_edge, x_edge + dir * c.dock_length), std::max(x_edge, x_edge + dir * c.dock_length), -half, half));
         }
+        // Channels cut before t = 0: open water (docs/model.md §2.5), earth frame (= the ice
+        // frame at t = 0).
+        out.insert(out.end(), c.existing.begin(), c.existing.end());
         return out;
     }
 

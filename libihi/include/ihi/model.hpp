@@ -196,7 +196,14 @@ struct initial_channel_def {
     double dock_length = 0.0;
     /// Extent of the open water behind the edge, in ship lengths, along and across the track [-].
     double open_water_extent = 2.0;
+    /// Channels cut before t = 0 (an icebreaker's, a previous run's), earth frame, simple
+    /// polygons: added to the initial channel as open water (docs/model.md §2.5).
+    std::vector<ring> existing;
 };
+
+/// An existing channel along a track: the track's segments widened to `width` [m] and joined by
+/// discs of that diameter at its vertices (simple polygons for initial_channel_def::existing).
+std::vector<ring> channel_along_track(const std::vector<vec2>& track, double width);
 
 /// Everything that defines a model: built once, shared by many simulations.
 struct model_def {

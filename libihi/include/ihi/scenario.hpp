@@ -59,6 +59,11 @@ bool is_host_only(const scenario& s) noexcept;
 
 /// The keys of an [options] table given as TOML text (e.g. "segments_per_side = 90"), checked as
 /// the scenario reader checks them (or an [options] table of them, as options_toml() writes); errors read `SOURCE:LINE:COL: options.KEY: problem (allowed: ...)`.
+/// The final channel of a run directory's channel.json (outer boundaries, earth frame) as
+/// existing channel polygons. A channel with islands of intact ice (holes) is refused: ihi does
+/// not start from one yet. Errors name the file and the problem.
+std::vector<ring> load_channel_file(const std::string& path);
+
 model_options read_options_text(const std::string& text, const std::string& source_name = "options");
 
 /// Loads a scenario file with some keys replaced first: `overrides` are (dotted key, TOML value

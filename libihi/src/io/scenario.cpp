@@ -295,6 +295,42 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
             s.model.ice_drift = {{0.0}, {vx}, {vy}};
         }
         if (table) s.model.ice_drift = load_ice_drift_table(io::input_file(*f, "drift_table", base.string()));
+        // Existing channels (docs/model.md §2.5): a previous run's channel.json, and/or a track
+        // and width (an icebreaker's channel), added to the initial channel as open water.
+        if (f->raw().get("channel_file")) {
+            const std::string cf = io::input_file(*f, "channel_file", base.string());
+            try {
+                const std::vector<ring> rings = load_channel_file(cf);
+                s.model.initial_channel.existing.insert(s.model.initial_channel.existing.end(), rings.begin(), rings.end());
+            } catch (const error& e) {
+                f->fail_node(*f->raw().get("channel_file"), "channel_file", e.what());
+            }
+        }
+        const toml::node* track = f->raw().get("channel_track_m");
+        if (track) {
+            const toml::array* a = track->as_array();
+            std::vector<vec2> pts;
+            if (a)
+                for (const toml::node& n : *a) {
+                    const toml::array* q = n.as_array();
+                    if (!q || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
+                        pts.clear();
+                        break;
+                    }
+                    pts.push_back({(*q)[0].value<double>().value_or(0.0), (*q)[1].value<double>().value_or(0.0)});
+                }
+            if (pts.empty()) f->fail_node(*track, "channel_track_m", "expected [[x, y], ...] in metres (earth frame), one point or more");
+            f->optional_array("channel_track_m");
+            const double width = f->number("channel_width_m", {0.0, 1e4, true});
+            try {
+                const std::vector<ring> rings = channel_along_track(pts, width);
+                s.model.initial_channel.existing.insert(s.model.initial_channel.existing.end(), rings.begin(), rings.end());
+            } catch (const error& e) {
+                f->fail_node(*track, "channel_track_m", e.what());
+            }
+        } else if (const toml::node* w = f->raw().get("channel_width_m")) {
+            f->fail_node(*w, "channel_width_m", "given without channel_track_m (allowed: both, or neither)");
+        }
         f->finish();
         if (s.model.open_water && !s.model.ice_drift.empty())
             io::fail_at(path, f->raw().source(), "ice_field", "an open-water scenario has no ice to drift (allowed: remove [ice_field] or ice.open_water)");

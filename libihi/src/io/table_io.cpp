@@ -1,16 +1,19 @@
 // The CSV tables of motions and controls (README.md "Manoeuvres", "Free manoeuvres"): files and
 // units are read here; the laws they define are motion/ and dynamics/ (SI only).
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "ihi/dynamics.hpp"
 #include "ihi/error.hpp"
 #include "ihi/ice.hpp"
 #include "ihi/motion.hpp"
+#include "ihi/scenario.hpp"
 #include "ihi/units.hpp"
 #include "io/numeric_csv.hpp"
 #include "vec.hpp"
@@ -121,6 +124,45 @@ ice_drift_def load_ice_drift_table(const std::string& path) {
         throw;
     }
     return d;
+}
+
+std::vector<ring> load_channel_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw error(errc::io_error, path + ": cannot open file");
+    auto bad = [&](const std::string& what) -> std::vector<ring> {
+        error_site at;
+        at.file = path;
+        at.problem = what;
+        throw error(errc::invalid_input, path + ": " + what, at);
+    };
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        return bad(fmt::format("not a channel.json of ihi (JSON: {})", e.what()));
+    }
+    if (!j.is_object() || !j.contains("channel") || !j["channel"].is_array() || !j.contains("frame"))
+        return bad("not a channel.json of ihi (expected an object with \"frame\" and a \"channel\" array of polygons)");
+    std::vector<ring> out;
+    std::size_t holes = 0;
+    for (std::size_t i = 0; i < j["channel"].size(); ++i) {
+        const nlohmann::json& p = j["channel"][i];
+        if (!p.is_object() || !p.contains("outer") || !p["outer"].is_array())
+            return bad(fmt::format("channel[{}]: expected {{\"outer\": [[x, y], ...], \"holes\": [...]}}", i));
+        ring r;
+        for (const nlohmann::json& v : p["outer"]) {
+            if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+                return bad(fmt::format("channel[{}].outer: expected [x, y] points in metres", i));
+            r.push_back({v[0].get<double>(), v[1].get<double>()});
+        }
+        if (p.contains("holes") && p["holes"].is_array()) holes += p["holes"].size();
+        out.push_back(std::move(r));
+    }
+    if (holes > 0)
+        return bad(fmt::format("the channel has {} island(s) of intact ice (holes); starting from a channel with islands is not "
+                               "supported (allowed: a channel without holes)", holes));
+    if (out.empty()) return bad("the channel is empty");
+    return out;
 }
 
 }  // namespace ihi
