@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
 
     auto* val = app.add_subcommand("validate", "run the Terry Fox matrix and write the comparison report (report.html, results.json)");
     validate_options vo;
-    val->add_option("-o,--output", vo.out, "output directory (written complete or not at all)")->required();
+    val->add_option("-o,--output", vo.out, "output directory (written complete or not at all; required)");
     val->add_option("--measured", vo.measured, "measured-data CSV (validation/README.md)");
     val->add_option("--cases", vo.cases, "comma-separated globs over case ids, e.g. 'straight_*,turn_r10_v030'");
     val->add_option("-j,--jobs", vo.jobs, "parallel simulations (default: one per core)")->check(CLI::Range(0, 1024));
@@ -224,6 +224,11 @@ int main(int argc, char** argv) {
     val->add_flag("--quick", vo.quick, "statistics windows cut to a quarter (for tests)");
     bool no_checks = false;
     val->add_flag("--no-checks", no_checks, "skip the numerical checks (dt, segments, Froude scaling)");
+    val->add_option("--shard", vo.shard, "I/N: run only every N-th job (the I-th of each N, longest first) into -o, as a shard for ihi validate merge");
+    auto* val_merge = val->add_subcommand("merge", "join the shard directories of one validation (--shard 1/N .. N/N) into the directory a single run writes");
+    validate_merge_options vmo;
+    val_merge->add_option("dirs", vmo.dirs, "the shard directories, every shard exactly once")->required();
+    val_merge->add_option("-o,--output", vmo.out, "output directory (written complete or not at all)")->required();
 
     auto* hv = app.add_subcommand("hv", "h-v icebreaking capability: the speed a self-propelled scenario reaches in each ice thickness");
     hv_options hvo;
@@ -300,6 +305,8 @@ int main(int argc, char** argv) {
             ihi::save_hull(h, hull_out, header);
             fmt::print("wrote {} ({} nodes per side, L {:.4g} m, B {:.4g} m, T {:.4g} m, mass {:.4g} kg)\n", hull_out,
                        h.starboard.size(), h.length, h.beam, h.draught, h.mass);
+        } else if (*val && *val_merge) {
+            return run_validate_merge(vmo);
         } else if (*val) {
             vo.checks = !no_checks;
             out_dir = vo.out;

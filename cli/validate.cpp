@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -66,6 +67,45 @@ bool selected(const std::string& id, const std::vector<std::string>& globs) {
         if (::fnmatch(g.c_str(), id.c_str(), 0) == 0) return true;
     return false;
 }
+
+// 4. Runs every job on the library's case pool (ihi::run_case_pool), in order, matrix cases
+// into `runs_dir`/<id>; stops at the first failure and throws it.
+void run_jobs(std::vector<job>& jobs, std::size_t n_checks, int jobs_option, const fs::path& runs_dir,
+              const std::atomic<bool>* cancel) {
+    int threads = jobs_option > 0 ? jobs_option : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min<int>(threads, static_cast<int>(jobs.size()));
+    fmt::print("ihi validate: {} cases + {} check runs on {} threads\n", jobs.size() - n_checks, n_checks, threads);
+    std::mutex print_mutex;
+    int done = 0;
+    const auto outcomes = ihi::run_case_pool(
+        jobs.size(),
+        [&](std::size_t i) {
+            const job& j = jobs[i];
+            ihi::run_result r = j.write_dir
+                                    ? ihi::run_scenario_to_directory(j.sc, (runs_dir / j.id).string(), {}, cancel)
+                                    : ihi::run_scenario(j.sc);
+            if (cancel && cancel->load()) throw ihi::error(ihi::errc::interrupted, "interrupted");
+            return r;
+        },
+        threads,
+        [&](std::size_t i, const ihi::sweep_outcome& out) {
+            std::lock_guard<std::mutex> lock(print_mutex);
+            fmt::print("  [{:>2}/{}] {:<34} {}\n", ++done, jobs.size(), jobs[i].id,
+                       out.ok() ? fmt::format("{:.1f} s wall", out.result.wall_time) : "FAILED: " + out.error);
+        },
+        true);
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+        jobs[i].r = outcomes[i].result;
+        jobs[i].error = outcomes[i].error;
+    }
+    for (const auto& j : jobs)
+        if (!j.error.empty()) {
+            if (cancel && cancel->load()) throw ihi::error(ihi::errc::interrupted, "interrupted");
+            throw ihi::error(ihi::errc::simulation_error, j.id + ": " + j.error);
+        }
+}
+
+}  // namespace
 
 // 1.-2. The matrix: every *.toml in the folder is a case, named by its file stem; the selected
 // cases; the measured data (checked before anything runs).
@@ -153,47 +193,11 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
     return checks;
 }
 
-// 4. Runs every job on the library's case pool (ihi::run_case_pool), longest first, matrix cases
-// into `runs_dir`/<id>; stops at the first failure and throws it.
-void run_jobs(std::vector<job>& jobs, std::size_t n_checks, int jobs_option, const fs::path& runs_dir,
-              const std::atomic<bool>* cancel) {
+void order_jobs(std::vector<job>& jobs) {
     std::sort(jobs.begin(), jobs.end(), [](const job& a, const job& b) {
         return a.sc.duration / a.sc.model.dt > b.sc.duration / b.sc.model.dt;  // longest first
     });
-    int threads = jobs_option > 0 ? jobs_option : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::min<int>(threads, static_cast<int>(jobs.size()));
-    fmt::print("ihi validate: {} cases + {} check runs on {} threads\n", jobs.size() - n_checks, n_checks, threads);
-    std::mutex print_mutex;
-    int done = 0;
-    const auto outcomes = ihi::run_case_pool(
-        jobs.size(),
-        [&](std::size_t i) {
-            const job& j = jobs[i];
-            ihi::run_result r = j.write_dir
-                                    ? ihi::run_scenario_to_directory(j.sc, (runs_dir / j.id).string(), {}, cancel)
-                                    : ihi::run_scenario(j.sc);
-            if (cancel && cancel->load()) throw ihi::error(ihi::errc::interrupted, "interrupted");
-            return r;
-        },
-        threads,
-        [&](std::size_t i, const ihi::sweep_outcome& out) {
-            std::lock_guard<std::mutex> lock(print_mutex);
-            fmt::print("  [{:>2}/{}] {:<34} {}\n", ++done, jobs.size(), jobs[i].id,
-                       out.ok() ? fmt::format("{:.1f} s wall", out.result.wall_time) : "FAILED: " + out.error);
-        },
-        true);
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-        jobs[i].r = outcomes[i].result;
-        jobs[i].error = outcomes[i].error;
-    }
-    for (const auto& j : jobs)
-        if (!j.error.empty()) {
-            if (cancel && cancel->load()) throw ihi::error(ihi::errc::interrupted, "interrupted");
-            throw ihi::error(ihi::errc::simulation_error, j.id + ": " + j.error);
-        }
 }
-
-}  // namespace
 
 // 5. Comparisons with the measured data.
 comparisons compare_measured(const std::vector<ihi::measured_value>& measured, const case_index& ix) {
@@ -236,28 +240,59 @@ std::vector<check_row> numerical_checks(const std::vector<check_def>& checks, co
     return check_rows;
 }
 
+report_counts write_report(const validate_options& o, const matrix& mx, const std::vector<check_def>& checks,
+                           const fs::path& dir) {
+    const case_index ix(mx.jobs);
+    const comparisons cmp = compare_measured(mx.measured, ix);
+    const std::vector<check_row> check_rows = numerical_checks(checks, ix, mx.base);
+    const double lam = lambda_of(mx.jobs.front().sc);
+    const std::vector<figure> figs = make_figures(ix, mx.base, cmp, dir / "runs", lam);
+    const json results = results_json(o, ix, cmp, check_rows, mx.measured.size());
+    write_file(dir / "results.json", results.dump(2) + "\n");
+    const std::size_t n_cases = results["cases"].size();
+    write_file(dir / "report.html", report_html(o, ix, cmp, check_rows, figs, n_cases, lam));
+    report_counts c;
+    c.cases = n_cases;
+    c.check_rows = check_rows.size();
+    c.checks_ok = static_cast<std::size_t>(std::count_if(check_rows.begin(), check_rows.end(), [](const check_row& r) { return r.ok; }));
+    c.compared = cmp.cmp.size();
+    c.inside = cmp.inside();
+    return c;
+}
+
 }  // namespace ihi::cli::validate
 
 int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
     using namespace ihi::cli::validate;
     const auto t_start = std::chrono::steady_clock::now();
+    const shard_spec shard = parse_shard(o.shard);
     matrix mx = load_matrix(o);
-    // Never replace anything but an earlier `ihi validate` output; write into a hidden sibling.
-    ihi::output_directory staging(o.out, "results.json", "an ihi validate output");
+    // Never replace anything but an earlier `ihi validate` output (or shard); write into a hidden sibling.
+    ihi::output_directory staging(o.out, shard.count ? "shard.json" : "results.json",
+                                  shard.count ? "an ihi validate shard" : "an ihi validate output");
     const std::vector<check_def> checks = add_checks(o, mx);
+    order_jobs(mx.jobs);
     const fs::path out(staging.target());
     const fs::path tmp(staging.path());
     fs::create_directories(tmp / "runs");
+    if (shard.count) {
+        // A shard: its jobs' run directories and shard.json; the report is written by merge.
+        std::vector<job> mine = shard_jobs(mx.jobs, shard);
+        std::set<std::string> check_ids;
+        for (const auto& c : checks) check_ids.insert(c.id);
+        const auto n_checks = static_cast<std::size_t>(
+            std::count_if(mine.begin(), mine.end(), [&](const job& j) { return check_ids.count(j.id) > 0; }));
+        fmt::print("ihi validate: shard {}/{}: {} of the {} jobs\n", shard.index, shard.count, mine.size(), mx.jobs.size());
+        if (!mine.empty()) run_jobs(mine, n_checks, o.jobs, tmp / "runs", cancel);
+        write_file(tmp / "shard.json", shard_json(o, shard, mx.jobs, mine).dump(2) + "\n");
+        staging.publish();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        fmt::print("ihi validate: shard {}/{}: {} jobs, {:.0f} s; wrote {}/shard.json (join the shards with ihi validate merge)\n",
+                   shard.index, shard.count, mine.size(), wall, out.string());
+        return 0;
+    }
     run_jobs(mx.jobs, checks.size(), o.jobs, tmp / "runs", cancel);
-    const case_index ix(mx.jobs);
-    const comparisons cmp = compare_measured(mx.measured, ix);
-    const std::vector<check_row> check_rows = numerical_checks(checks, ix, mx.base);
-    const double lam = lambda_of(mx.jobs.front().sc);
-    const std::vector<figure> figs = make_figures(ix, mx.base, cmp, tmp / "runs", lam);
-    const json results = results_json(o, ix, cmp, check_rows, mx.measured.size());
-    write_file(tmp / "results.json", results.dump(2) + "\n");
-    const std::size_t n_cases = results["cases"].size();
-    write_file(tmp / "report.html", report_html(o, ix, cmp, check_rows, figs, n_cases, lam));
+    const report_counts c = write_report(o, mx, checks, tmp);
 
     // 10. Publish: replace `out` only now.
     staging.publish();
@@ -267,9 +302,7 @@ int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
         "ihi validate: {} cases + {} check runs ({} compared quantities, {} ok), {} measured values compared ({} "
         "inside tolerance), "
         "{:.0f} s\n",
-        n_cases, checks.size(), check_rows.size(),
-        std::count_if(check_rows.begin(), check_rows.end(), [](const check_row& r) { return r.ok; }), cmp.cmp.size(),
-        cmp.inside(), wall);
+        c.cases, checks.size(), c.check_rows, c.checks_ok, c.compared, c.inside, wall);
     fmt::print("wrote {}/report.html and {}/results.json\n", out.string(), out.string());
     return 0;
 }

@@ -13,6 +13,13 @@ struct validate_options {
     bool quick = false;                           ///< statistics window cut to a quarter (tests)
     bool checks = true;                           ///< run the numerical checks (figure 7)
     std::vector<std::string> sets;                ///< KEY=VALUE overrides applied to every case
+    std::string shard;                            ///< "I/N": run only shard I of N (writes shard.json), "" = all
+};
+
+/// `ihi validate merge`: shard directories of one validation, joined into `out`.
+struct validate_merge_options {
+    std::vector<std::string> dirs;  ///< the shard directories (every shard 1/N .. N/N exactly once)
+    std::string out;                ///< output directory (as a single `ihi validate` writes it)
 };
 
 /// `ihi validate`: runs the matrix, compares with measured data, writes report.html and
@@ -24,3 +31,8 @@ std::vector<std::pair<std::string, std::string>> parse_sets(const std::vector<st
 }  // namespace ihi::cli
 
 int run_validate(const validate_options& o, const std::atomic<bool>* cancel);
+
+/// `ihi validate merge`: checks that the shards belong to one validation and are complete
+/// (nothing written otherwise), then writes report.html, results.json and runs/ into `out` as
+/// one `ihi validate` run does. Returns the exit code.
+int run_validate_merge(const validate_merge_options& o);

@@ -74,6 +74,47 @@ struct comparisons {
 /// A figure of the report and its caption.
 using figure = std::pair<chart, std::string>;
 
+/// 1.-2. Loads the matrix (every *.toml of o.matrix is a case, named by its file stem), selects
+/// the cases of o.cases and reads the measured data: all checked before anything runs.
+matrix load_matrix(const validate_options& o);
+
+/// 3. Adds the numerical check runs (and the matrix cases they compare with) to mx.jobs.
+std::vector<check_def> add_checks(const validate_options& o, matrix& mx);
+
+/// The order the jobs run in: longest first (deterministic for a given matrix and options; the
+/// shards partition this order).
+void order_jobs(std::vector<job>& jobs);
+
+/// What the written results count (the last line ihi validate prints).
+struct report_counts {
+    std::size_t cases = 0, check_rows = 0, checks_ok = 0, compared = 0;
+    int inside = 0;
+};
+
+/// 5.-9. From the results of every job (and the run directories in dir/runs): the comparison,
+/// the checks, the figures, and dir/results.json and dir/report.html.
+report_counts write_report(const validate_options& o, const matrix& mx, const std::vector<check_def>& checks,
+                           const fs::path& dir);
+
+/// Shard I of N (count = 0: no sharding).
+struct shard_spec {
+    int index = 0, count = 0;
+};
+
+/// Parses "I/N" (1 <= I <= N); "" is no sharding. Throws ihi::error{invalid_input} naming the
+/// flag, the text and the allowed range.
+shard_spec parse_shard(const std::string& text);
+
+/// Shard s of the ordered jobs: the jobs at positions p with p mod N = I - 1.
+std::vector<job> shard_jobs(const std::vector<job>& ordered, const shard_spec& s);
+
+/// shard.json: the shard, the options, a fingerprint of the input files, every job id of the
+/// validation in order and the results of this shard's jobs.
+json shard_json(const validate_options& o, const shard_spec& s, const std::vector<job>& all, const std::vector<job>& mine);
+
+/// `ihi validate merge` (run_validate_merge).
+int merge_shards(const validate_merge_options& mo);
+
 /// Compares every measured value with the prediction of its case.
 comparisons compare_measured(const std::vector<ihi::measured_value>& measured, const case_index& ix);
 

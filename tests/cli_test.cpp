@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -384,6 +385,110 @@ TEST(CliValidate, BadMeasuredFileFailsBeforeRunningAndWritesNothing) {
     EXPECT_TRUE(fs::exists(keep / "notes.txt"));
     fs::remove_all(keep);
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path(), meas);
+    fs::remove_all(dir);
+}
+
+namespace {
+// A validation output directory as text, file by file, without its timing fields (the only
+// bytes that differ between two runs of the same validation): the date line and the µs/step
+// column of report.html, wall_time_per_step_s of results.json, the performance block of each
+// run's summary.json.
+std::map<std::string, std::string> validation_without_timing(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        if (!e.is_regular_file()) continue;
+        const std::string rel = fs::relative(e.path(), dir).string();
+        std::string text = slurp(e.path());
+        const std::string name = e.path().filename().string();
+        if (name == "summary.json") {
+            auto j = nlohmann::ordered_json::parse(text);
+            j.erase("performance");
+            text = j.dump();
+        } else if (name == "results.json") {
+            auto j = nlohmann::ordered_json::parse(text);
+            for (auto& c : j["cases"]) c.erase("wall_time_per_step_s");
+            text = j.dump();
+        } else if (name == "report.html") {
+            std::istringstream in(text);
+            std::string line, kept;
+            while (std::getline(in, line)) {
+                if (line.rfind("<p>ihi ", 0) == 0) line = line.substr(line.find(" · matrix "));  // the date
+                if (line.rfind("<tr><td class=l>", 0) == 0 && line.size() > 10 &&
+                    line.compare(line.size() - 10, 10, "</td></tr>") == 0 && std::count(line.begin(), line.end(), '<') == 24)
+                    line = line.substr(0, line.rfind("<td>"));  // an "All cases" row: drop µs/step
+                kept += line + "\n";
+            }
+            text = kept;
+        }
+        files[rel] = text;
+    }
+    return files;
+}
+}  // namespace
+
+TEST(CliValidate, TwoShardsMergedEqualOneRun) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_shards";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path meas = dir / "measured.csv";
+    std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n"
+                        << "straight_v030,X,-0.1,kN,2,synthetic,\nturn_r10_v030,N,-100,N*m,,synthetic,10\n";
+    // Three cases and the five check runs (eight jobs): each shard holds cases and check runs.
+    const std::string args = "validate --quick -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") +
+                             " --cases straight_v030,turn_r10_v030,backing_v020 --measured " + meas.string();
+    result r = run(args + " -o " + (dir / "one").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(args + " --shard 2/2 -o " + (dir / "s2").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("shard 2/2: 4 of the 8 jobs"), std::string::npos) << r.output;
+    r = run(args + " --shard 1/2 -o " + (dir / "s1").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "s1" / "report.html"));
+    r = run("validate merge " + (dir / "s2").string() + " " + (dir / "s1").string() + " -o " + (dir / "merged").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto one = validation_without_timing(dir / "one"), merged = validation_without_timing(dir / "merged");
+    EXPECT_GE(one.size(), 3u * 6u + 2u);  // report, results and three run directories
+    ASSERT_EQ(one.size(), merged.size());
+    for (const auto& [name, text] : one) {
+        ASSERT_TRUE(merged.count(name)) << name;
+        EXPECT_TRUE(merged.at(name) == text) << name << " differs between the single run and the merged shards";
+    }
+    // The comparison made it through the merge (one value inside, one outside).
+    EXPECT_NE(slurp(dir / "merged" / "results.json").find("\"inside_tolerance\": 1"), std::string::npos);
+
+    // Bad shard specs and incomplete or overlapping sets: exit 2, one line, nothing written.
+    const fs::path bad = dir / "bad";
+    for (const auto& [spec, msg] : std::vector<std::pair<std::string, std::string>>{
+             {"0/2", "--shard '0/2': I must be in 1..2 (allowed: 1 <= I <= N)"},
+             {"3/2", "--shard '3/2': I must be in 1..2 (allowed: 1 <= I <= N)"},
+             {"1/0", "--shard '1/0': N must be at least 1 (allowed: 1 <= I <= N)"},
+             {"1/x", "--shard '1/x': I and N must be whole numbers (allowed: I/N with 1 <= I <= N), e.g. 1/4"},
+             {"2", "--shard '2': expected I/N (shard I of N, 1 <= I <= N), e.g. 1/4"}}) {
+        r = run(args + " --shard " + spec + " -o " + bad.string());
+        EXPECT_EQ(r.code, 2) << spec;
+        EXPECT_EQ(r.output, "ihi: " + msg + "\n") << spec;
+    }
+    const std::string s1 = (dir / "s1").string(), s2 = (dir / "s2").string();
+    for (const auto& [dirs, msg] : std::vector<std::pair<std::string, std::string>>{
+             {s1 + " " + s1 + " " + s2, "overlapping shards: 1/2 is given twice (" + s1 + " and " + s1 + ")"},
+             {s1, "missing shards: 2/2 (all of 1/2 .. 2/2 are needed)"},
+             {s1 + " " + (dir / "one").string(), (dir / "one").string() + ": not an ihi validate shard (no shard.json; write one with ihi validate --shard I/N)"}}) {
+        r = run("validate merge " + dirs + " -o " + bad.string());
+        EXPECT_EQ(r.code, 2) << dirs;
+        EXPECT_EQ(r.output, "ihi: " + msg + "\n") << dirs;
+    }
+    // A shard of another split (N = 3) does not join a 2-split.
+    r = run(args + " --shard 1/3 -o " + (dir / "t1").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run("validate merge " + s1 + " " + (dir / "t1").string() + " -o " + bad.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("shard 1/3 does not belong with " + s1 + " (shard 1/2): different N"), std::string::npos) << r.output;
+    // The measured data changed after the shards ran: refused.
+    std::ofstream(meas, std::ios::app) << "backing_v020,X,80,N,,synthetic,\n";
+    r = run("validate merge " + s1 + " " + s2 + " -o " + bad.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("changed since the shards ran"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(bad));
     fs::remove_all(dir);
 }
 
