@@ -224,6 +224,10 @@ int main(int argc, char** argv) {
     val->add_flag("--quick", vo.quick, "statistics windows cut to a quarter (for tests)");
     bool no_checks = false;
     val->add_flag("--no-checks", no_checks, "skip the numerical checks (dt, segments, Froude scaling)");
+    val->add_option("--samples", vo.samples, "Monte-Carlo samples per case over the input uncertainties (P5/P50/P95 bands; validation/README.md)")
+        ->check(CLI::Range(1, 100000));
+    val->add_option("--seed", vo.seed, "seed of the samples (default 1): the same seed gives the same bytes");
+    val->add_option("--uncertainty", vo.uncertainty, "TOML file of input uncertainties replacing the defaults (with --samples)");
     val->add_option("--shard", vo.shard, "I/N: run only every N-th job (the I-th of each N, longest first) into -o, as a shard for ihi validate merge");
     auto* val_merge = val->add_subcommand("merge", "join the shard directories of one validation (--shard 1/N .. N/N) into the directory a single run writes");
     validate_merge_options vmo;
@@ -264,6 +268,7 @@ int main(int argc, char** argv) {
                                       {*bench && bench_hull_given, &bench_hull},
                                       {*val && matrix_given, &vo.matrix},
                                       {*val && !vo.measured.empty(), &vo.measured},
+                                      {*val && !vo.uncertainty.empty(), &vo.uncertainty},
                                       {*fmu && !fo.scenario.empty(), &fo.scenario},
                                       {*swc.cmd && !swc.file.empty(), &swc.file}}) {
         if (path->empty()) continue;

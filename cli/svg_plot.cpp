@@ -200,8 +200,11 @@ std::string render_svg(const chart& c) {
             std::string pts;
             for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
                 if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) pts += fmt::format("{:.1f},{:.1f} ", X(s.x[i]), Y(s.y[i]));
-            o += fmt::format("<{} points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\"{}/>\n", s.closed ? "polygon" : "polyline", pts,
-                             s.color, s.dashed ? " stroke-dasharray=\"6,4\"" : "");
+            if (s.closed && !s.fill.empty())
+                o += fmt::format("<polygon points=\"{}\" fill=\"{}\" fill-opacity=\"0.2\" stroke=\"none\"/>\n", pts, s.fill);
+            else
+                o += fmt::format("<{} points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\"{}/>\n", s.closed ? "polygon" : "polyline",
+                                 pts, s.color, s.dashed ? " stroke-dasharray=\"6,4\"" : s.dotted ? " stroke-dasharray=\"1.5,3\"" : "");
         }
         for (std::size_t i = 0; i < s.lo.size() && i < s.hi.size() && i < s.x.size(); ++i)
             o += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"{3}\"/>", X(s.x[i]), Y(s.lo[i]),
@@ -228,10 +231,12 @@ std::string render_svg(const chart& c) {
     for (const legend_item& it : items) {
         const series& s = *it.s;
         const double x = it.x + 4, y = it.y + 4;
-        if (s.line)
+        if (s.closed && !s.fill.empty())
+            o += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"22\" height=\"8\" fill=\"{}\" fill-opacity=\"0.2\"/>", x, y - 8, s.fill);
+        else if (s.line)
             o += fmt::format(
                 "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"{}/>", x,
-                y - 4, x + 22, y - 4, s.color, s.dashed ? " stroke-dasharray=\"6,4\"" : "");
+                y - 4, x + 22, y - 4, s.color, s.dashed ? " stroke-dasharray=\"6,4\"" : s.dotted ? " stroke-dasharray=\"1.5,3\"" : "");
         if (s.markers)
             o += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\"/>", x + 11, y - 4, s.color);
         o += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", x + 28, y, html_escape(s.name));

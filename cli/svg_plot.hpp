@@ -13,6 +13,8 @@ struct series {
     bool markers = false;  ///< a circle at each point
     bool dashed = false;
     bool closed = false;   ///< closed outline (polygon)
+    std::string fill;      ///< closed only: fill colour (translucent, no outline), e.g. an uncertainty band
+    bool dotted = false;   ///< a dotted line (a median)
     std::vector<double> lo, hi;  ///< optional vertical error bars (absolute y values)
     bool legend = true;
 };

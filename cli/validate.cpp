@@ -70,11 +70,18 @@ bool selected(const std::string& id, const std::vector<std::string>& globs) {
 
 // 4. Runs every job on the library's case pool (ihi::run_case_pool), in order, matrix cases
 // into `runs_dir`/<id>; stops at the first failure and throws it.
+int pool_threads(int jobs_option, std::size_t n) {
+    const int threads = jobs_option > 0 ? jobs_option : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    return std::max(1, std::min<int>(threads, static_cast<int>(n)));
+}
+
 void run_jobs(std::vector<job>& jobs, std::size_t n_checks, int jobs_option, const fs::path& runs_dir,
-              const std::atomic<bool>* cancel) {
-    int threads = jobs_option > 0 ? jobs_option : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::min<int>(threads, static_cast<int>(jobs.size()));
-    fmt::print("ihi validate: {} cases + {} check runs on {} threads\n", jobs.size() - n_checks, n_checks, threads);
+              const std::atomic<bool>* cancel, bool samples = false) {
+    const int threads = pool_threads(jobs_option, jobs.size());
+    if (samples)
+        fmt::print("ihi validate: {} sample runs on {} threads\n", jobs.size(), threads);
+    else
+        fmt::print("ihi validate: {} cases + {} check runs on {} threads\n", jobs.size() - n_checks, n_checks, threads);
     std::mutex print_mutex;
     int done = 0;
     const auto outcomes = ihi::run_case_pool(
@@ -90,6 +97,10 @@ void run_jobs(std::vector<job>& jobs, std::size_t n_checks, int jobs_option, con
         threads,
         [&](std::size_t i, const ihi::sweep_outcome& out) {
             std::lock_guard<std::mutex> lock(print_mutex);
+            if (samples && jobs.size() > 40 && (done + 1) % 20 != 0 && done + 1 != static_cast<int>(jobs.size())) {
+                ++done;  // every 20th sample only
+                return;
+            }
             fmt::print("  [{:>2}/{}] {:<34} {}\n", ++done, jobs.size(), jobs[i].id,
                        out.ok() ? fmt::format("{:.1f} s wall", out.result.wall_time) : "FAILED: " + out.error);
         },
@@ -103,6 +114,27 @@ void run_jobs(std::vector<job>& jobs, std::size_t n_checks, int jobs_option, con
             if (cancel && cancel->load()) throw ihi::error(ihi::errc::interrupted, "interrupted");
             throw ihi::error(ihi::errc::simulation_error, j.id + ": " + j.error);
         }
+}
+
+// The run time of the samples, printed before they start: every case's measured cost (the wall
+// time of its nominal run) x samples, over the threads.
+void print_sample_estimate(const validate_options& o, const std::vector<job>& nominal, std::size_t n_samples) {
+    double total = 0.0;
+    std::size_t cases = 0;
+    for (const auto& j : nominal)
+        if (j.write_dir && j.error.empty()) {
+            total += j.r.wall_time;
+            ++cases;
+        }
+    const int threads = pool_threads(o.jobs, n_samples);
+    if (cases == 0) {
+        fmt::print("ihi validate: uncertainty: {} sample runs ({} per case, seed {})\n", n_samples, o.samples, o.seed);
+        return;
+    }
+    const double per_case = total / static_cast<double>(cases);
+    fmt::print("ihi validate: uncertainty: {} sample runs ({} per case, seed {}); measured cost of one case {:.2f} s (mean of the "
+               "nominal runs): about {:.0f} s on {} threads\n",
+               n_samples, o.samples, o.seed, per_case, per_case * static_cast<double>(n_samples) / threads, threads);
 }
 
 }  // namespace
@@ -127,13 +159,9 @@ matrix load_matrix(const validate_options& o) {
         if (!s.manoeuvre)
             throw ihi::error(ihi::errc::invalid_input, fmt::format("{}: manoeuvre.type '{}' is a free manoeuvre; the validation matrix takes "
                                                               "prescribed manoeuvres only (run it with ihi run)", files[i].string(), ihi::manoeuvre_type(s)));
-        if (o.quick) {
-            // Statistics over a quarter of the window (at least 2 s): same physics, shorter runs.
-            const double win = s.duration - s.output.steady_from;
-            s.duration = s.output.steady_from + std::max(std::min(win, 2.0), 0.25 * win);
-        }
+        shorten_for_quick(o, s);
         mx.base[mx.all_ids[i]] = s;
-        if (selected(mx.all_ids[i], globs)) mx.jobs.push_back({mx.all_ids[i], s, true, {}, {}});
+        if (selected(mx.all_ids[i], globs)) mx.jobs.push_back({mx.all_ids[i], s, true, {}, {}, {}, -1});
     }
     if (mx.jobs.empty())
         throw ihi::error(ihi::errc::invalid_input, "--cases: '" + o.cases + "' selects no case of " + o.matrix);
@@ -152,16 +180,16 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
     auto need_base = [&](const std::string& id) {
         for (const auto& j : jobs)
             if (j.id == id) return;
-        jobs.push_back({id, base.at(id), true, {}, {}});
+        jobs.push_back({id, base.at(id), true, {}, {}, {}, -1});
     };
     for (const std::string b : {"straight_v030", "turn_r10_v030"}) {
         if (!base.count(b)) continue;
         need_base(b);
-        job h{"check_dt_" + b, base.at(b), false, {}, {}};
+        job h{"check_dt_" + b, base.at(b), false, {}, {}, {}, -1};
         h.sc.model.dt *= 0.5;
         jobs.push_back(h);
         checks.push_back({h.id, b, "dt halved"});
-        job g{"check_segments_" + b, base.at(b), false, {}, {}};
+        job g{"check_segments_" + b, base.at(b), false, {}, {}, {}, -1};
         g.sc.model.options.segments_per_side *= 2;
         jobs.push_back(g);
         checks.push_back({g.id, b, "segments per side doubled"});
@@ -171,7 +199,7 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
         fs::path full = fs::path(o.matrix) / "../../hulls/terry_fox_full.toml";
         if (fs::exists(full)) {
             const double lam = lambda_of(m), sl = std::sqrt(lam);
-            job f{"check_froude_straight_v030", m, false, {}, {}};
+            job f{"check_froude_straight_v030", m, false, {}, {}, {}, -1};
             f.sc.model.hull = ihi::load_hull(full.string());
             // The same (model) ice, Froude-scaled: values left derived (0, NaN) stay derived,
             // at the full-scale hull's scale.
@@ -191,6 +219,13 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
         }
     }
     return checks;
+}
+
+void shorten_for_quick(const validate_options& o, ihi::scenario& s) {
+    if (!o.quick) return;
+    // Statistics over a quarter of the window (at least 2 s): same physics, shorter runs.
+    const double win = s.duration - s.output.steady_from;
+    s.duration = s.output.steady_from + std::max(std::min(win, 2.0), 0.25 * win);
 }
 
 void order_jobs(std::vector<job>& jobs) {
@@ -244,13 +279,14 @@ report_counts write_report(const validate_options& o, const matrix& mx, const st
                            const fs::path& dir) {
     const case_index ix(mx.jobs);
     const comparisons cmp = compare_measured(mx.measured, ix);
+    const bands bd = compute_bands(mx.samples);
     const std::vector<check_row> check_rows = numerical_checks(checks, ix, mx.base);
     const double lam = lambda_of(mx.jobs.front().sc);
-    const std::vector<figure> figs = make_figures(ix, mx.base, cmp, dir / "runs", lam);
-    const json results = results_json(o, ix, cmp, check_rows, mx.measured.size());
+    const std::vector<figure> figs = make_figures(ix, mx.base, cmp, bd, dir / "runs", lam);
+    const json results = results_json(o, ix, cmp, bd, check_rows, mx.measured.size());
     write_file(dir / "results.json", results.dump(2) + "\n");
     const std::size_t n_cases = results["cases"].size();
-    write_file(dir / "report.html", report_html(o, ix, cmp, check_rows, figs, n_cases, lam));
+    write_file(dir / "report.html", report_html(o, ix, cmp, bd, check_rows, figs, n_cases, lam));
     report_counts c;
     c.cases = n_cases;
     c.check_rows = check_rows.size();
@@ -266,25 +302,38 @@ int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
     using namespace ihi::cli::validate;
     const auto t_start = std::chrono::steady_clock::now();
     const shard_spec shard = parse_shard(o.shard);
+    if (o.samples < 0 || o.samples > 100000)
+        throw ihi::error(ihi::errc::invalid_input, fmt::format("--samples: {} is out of range (allowed: 1 .. 100000)", o.samples));
+    if (o.samples == 0 && !o.uncertainty.empty())
+        throw ihi::error(ihi::errc::invalid_input, "--uncertainty: needs --samples N (N >= 1)");
     matrix mx = load_matrix(o);
     // Never replace anything but an earlier `ihi validate` output (or shard); write into a hidden sibling.
     ihi::output_directory staging(o.out, shard.count ? "shard.json" : "results.json",
                                   shard.count ? "an ihi validate shard" : "an ihi validate output");
     const std::vector<check_def> checks = add_checks(o, mx);
     order_jobs(mx.jobs);
+    mx.samples = sample_jobs(o, mx, load_uncertainty(o.uncertainty));
     const fs::path out(staging.target());
     const fs::path tmp(staging.path());
     fs::create_directories(tmp / "runs");
     if (shard.count) {
         // A shard: its jobs' run directories and shard.json; the report is written by merge.
-        std::vector<job> mine = shard_jobs(mx.jobs, shard);
+        std::vector<job> mine = shard_jobs(mx.jobs, shard), mine_samples = shard_jobs(mx.samples, shard);
         std::set<std::string> check_ids;
         for (const auto& c : checks) check_ids.insert(c.id);
         const auto n_checks = static_cast<std::size_t>(
             std::count_if(mine.begin(), mine.end(), [&](const job& j) { return check_ids.count(j.id) > 0; }));
-        fmt::print("ihi validate: shard {}/{}: {} of the {} jobs\n", shard.index, shard.count, mine.size(), mx.jobs.size());
+        fmt::print("ihi validate: shard {}/{}: {} of the {} jobs\n", shard.index, shard.count, mine.size() + mine_samples.size(),
+                   mx.jobs.size() + mx.samples.size());
         if (!mine.empty()) run_jobs(mine, n_checks, o.jobs, tmp / "runs", cancel);
-        write_file(tmp / "shard.json", shard_json(o, shard, mx.jobs, mine).dump(2) + "\n");
+        if (!mine_samples.empty()) {
+            print_sample_estimate(o, mine, mine_samples.size());
+            run_jobs(mine_samples, 0, o.jobs, tmp / "runs", cancel, true);
+        }
+        std::vector<job> all = mx.jobs;
+        all.insert(all.end(), mx.samples.begin(), mx.samples.end());
+        mine.insert(mine.end(), mine_samples.begin(), mine_samples.end());
+        write_file(tmp / "shard.json", shard_json(o, shard, all, mine).dump(2) + "\n");
         staging.publish();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
         fmt::print("ihi validate: shard {}/{}: {} jobs, {:.0f} s; wrote {}/shard.json (join the shards with ihi validate merge)\n",
@@ -292,6 +341,10 @@ int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
         return 0;
     }
     run_jobs(mx.jobs, checks.size(), o.jobs, tmp / "runs", cancel);
+    if (!mx.samples.empty()) {
+        print_sample_estimate(o, mx.jobs, mx.samples.size());
+        run_jobs(mx.samples, 0, o.jobs, tmp / "runs", cancel, true);
+    }
     const report_counts c = write_report(o, mx, checks, tmp);
 
     // 10. Publish: replace `out` only now.

@@ -1,5 +1,6 @@
 #pragma once
 #include <atomic>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,9 @@ struct validate_options {
     bool quick = false;                           ///< statistics window cut to a quarter (tests)
     bool checks = true;                           ///< run the numerical checks (figure 7)
     std::vector<std::string> sets;                ///< KEY=VALUE overrides applied to every case
+    int samples = 0;                              ///< Monte-Carlo samples per case (0 = none)
+    std::uint64_t seed = 1;                       ///< seed of the samples
+    std::string uncertainty;                      ///< TOML file of input uncertainties ("" = defaults)
     std::string shard;                            ///< "I/N": run only shard I of N (writes shard.json), "" = all
 };
 

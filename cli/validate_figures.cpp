@@ -155,7 +155,7 @@ std::string lindqvist_ratio_sentence(const series& total, const series& lindqvis
 }  // namespace
 
 std::vector<figure> make_figures(const case_index& ix, const std::map<std::string, ihi::scenario>& base,
-                                 const comparisons& cmp, const fs::path& runs_dir, double lam) {
+                                 const comparisons& cmp, const bands& bd, const fs::path& runs_dir, double lam) {
     auto measured_points = [&](const std::string& quantity, auto x_of, double sign) {
         series s = mk("measured", C_MEAS, false, true, false);
         for (const auto& c : cmp.cmp) {
@@ -168,6 +168,47 @@ std::vector<figure> make_figures(const case_index& ix, const std::map<std::strin
             s.hi.push_back(sign * (c.measured.value + c.measured.uncertainty));
         }
         return s;
+    };
+
+    // The Monte-Carlo band of a quantity over points (x, case id): P5-P95 shaded (drawn first, under
+    // the lines) and P50 dotted; nothing without samples.
+    auto add_band = [&](chart& c, const std::vector<std::pair<double, std::string>>& pts, const std::string& key, double sign,
+                        const char* color, const std::string& what) {
+        std::vector<double> xs, lo, hi, mid;
+        int n = 0;
+        for (const auto& [x, id] : pts) {
+            const auto it = bd.find(id);
+            if (it == bd.end() || !it->second.q.count(key)) continue;
+            const quantity_band& q = it->second.q.at(key);
+            n = it->second.n;
+            xs.push_back(x);
+            lo.push_back(sign * q.p5);
+            hi.push_back(sign * q.p95);
+            mid.push_back(sign * q.p50);
+        }
+        if (xs.empty()) return;
+        series band = mk(fmt::format("{}P5–P95 ({} samples)", what, n), color, true, false);
+        band.closed = true;
+        band.fill = color;
+        band.x = xs;
+        band.y = hi;
+        for (std::size_t i = xs.size(); i-- > 0;) {
+            band.x.push_back(xs[i]);
+            band.y.push_back(lo[i]);
+        }
+        if (xs.size() == 1) {  // one point: a thin bar
+            band.line = false;
+            band.closed = false;
+            band.markers = false;
+            band.x = xs;
+            band.y = mid;
+            band.lo = lo;
+            band.hi = hi;
+        }
+        series p50 = mk(what + "P50", color, true, xs.size() == 1, false, xs, mid);
+        p50.dotted = true;
+        c.data.insert(c.data.begin(), band);
+        c.data.push_back(p50);
     };
 
     std::vector<figure> figs;  // chart, caption
@@ -208,6 +249,8 @@ std::vector<figure> make_figures(const case_index& ix, const std::map<std::strin
         }
         c.data = {sb, sc, sy, st};
         if (!s35.x.empty()) c.data.push_back(s35);
+        add_band(c, pts, "total.X", -1.0, C_TOTAL, "total ");
+        add_band(c, pts35, "total.X", -1.0, "#8c564b", "total 35 kPa ");
         if (!pts.empty()) {
             const auto m = ihi::make_model(ix.at(pts.front().second).sc.model);
             series lq = mk("Lindqvist (1989), same hull angles and ice", C_LQ, true, false, true);
@@ -258,6 +301,12 @@ std::vector<figure> make_figures(const case_index& ix, const std::map<std::strin
                 s.y.push_back(y);
             }
             if (!s.x.empty()) c.data.push_back(s);
+            std::vector<std::pair<double, std::string>> ids;
+            for (const auto& j : ix.jobs())
+                if (j.write_dir && j.id.rfind(fmt::format("turn_r{}_", R), 0) == 0)
+                    ids.push_back({ihi::units::rad_to_deg(j.sc.manoeuvre->nominal_speed() / R), j.id});
+            std::sort(ids.begin(), ids.end());
+            add_band(c, ids, yaw ? "total.N" : "total.Y", 1.0, R == 10 ? C_BREAK : C_CLEAR, fmt::format("R = {} m ", R));
         }
         if (c.data.empty()) missing_note(c, "no turn case selected");
         auto meas = measured_points(
@@ -298,6 +347,7 @@ std::vector<figure> make_figures(const case_index& ix, const std::map<std::strin
         }
         if (s.x.empty()) missing_note(c, "no drift case selected");
         c.data = {s, sb};
+        add_band(c, drift, which == 0 ? "total.Y" : "total.N", 1.0, C_BREAK, "");
         auto meas = measured_points(which == 0 ? "Y" : "N", drift_x, 1.0);
         if (!meas.x.empty()) c.data.push_back(meas);
         figs.push_back({c, "The drift sweep at R = 10 m to starboard, 0.3 m/s; steady-window means."});
@@ -318,6 +368,7 @@ std::vector<figure> make_figures(const case_index& ix, const std::map<std::strin
         }
         if (s.x.empty()) missing_note(c, "no drift case selected");
         c.data = {s};
+        add_band(c, drift, "channel_width", 1.0, C_BREAK, "");
         auto meas = measured_points("channel_width", drift_x, 1.0);
         if (!meas.x.empty()) c.data.push_back(meas);
         figs.push_back({c, "Width of the broken channel across the course over the steady part of the track."});

@@ -19,8 +19,9 @@ double zero_noise(double v, double scale) { return std::abs(v) <= 1e-9 * std::ab
 
 }  // namespace
 
-json results_json(const validate_options& o, const case_index& ix, const comparisons& cmp,
+json results_json(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
                   const std::vector<check_row>& check_rows, std::size_t n_measured) {
+    int inside_band = 0;
     json cases = json::array();
     for (const auto& j : ix.jobs()) {
         if (!j.write_dir) continue;
@@ -44,9 +45,20 @@ json results_json(const validate_options& o, const case_index& ix, const compari
             const auto l = ihi::lindqvist_resistance(*ihi::make_model(j.sc.model), j.sc.manoeuvre->nominal_speed());
             c["lindqvist_resistance_N"] = l.total;
         }
+        if (const auto b = bd.find(j.id); b != bd.end()) {
+            auto q = [&](const std::string& key) {
+                const quantity_band& v = b->second.q.at(key);
+                return json{{"p5", v.p5}, {"p50", v.p50}, {"p95", v.p95}};
+            };
+            json u{{"samples", b->second.n}};
+            for (const char* mod : {"total", "breaking", "clearing", "buoyancy"})
+                u[mod] = {{"X_N", q(std::string(mod) + ".X")}, {"Y_N", q(std::string(mod) + ".Y")}, {"N_Nm", q(std::string(mod) + ".N")}};
+            u["channel_width_m"] = q("channel_width");
+            c["uncertainty"] = u;
+        }
         json m = json::array();
         for (const auto& x : cmp.cmp)
-            if (x.measured.case_id == j.id)
+            if (x.measured.case_id == j.id) {
                 m.push_back({{"quantity", x.measured.quantity},
                              {"measured_si", x.measured.value},
                              {"uncertainty_si", x.measured.uncertainty},
@@ -58,6 +70,14 @@ json results_json(const validate_options& o, const case_index& ix, const compari
                              {"tolerance", x.measured.tolerance},
                              {"allowed_si", x.allowed},
                              {"inside_tolerance", x.inside}});
+                if (const quantity_band* b = band_of(bd, j.id, x.measured.quantity)) {
+                    const band_verdict v = judge_band(*b, x.measured);
+                    m.back()["band_p50_si"] = b->p50;
+                    m.back()["band_si"] = {v.lo, v.hi};
+                    m.back()["inside_band"] = v.inside;
+                    inside_band += v.inside ? 1 : 0;
+                }
+            }
         c["measured"] = m;
         cases.push_back(c);
     }
@@ -66,7 +86,7 @@ json results_json(const validate_options& o, const case_index& ix, const compari
         jchecks.push_back({{"check", r.name}, {"quantity", r.quantity}, {"reference", r.reference}, {"value", r.value},
                            {"relative_deviation", r.deviation}, {"tolerance", r.tolerance}, {"ok", r.ok}});
     const int inside = cmp.inside();
-    return json{{"software", {{"name", "ihi"}, {"version", ihi::library_version()}}},
+    json out{{"software", {{"name", "ihi"}, {"version", ihi::library_version()}}},
                  {"matrix", o.matrix},
                  {"quick", o.quick},
                  {"measured_file", o.measured},
@@ -74,9 +94,32 @@ json results_json(const validate_options& o, const case_index& ix, const compari
                               {"measured_for_cases_not_run", cmp.not_run.size()}}},
                  {"cases", cases},
                  {"numerical_checks", jchecks}};
+    if (o.samples > 0) {
+        // The input uncertainties sampled (validation/README.md, "Uncertainty bands").
+        const uncertainty_def u = load_uncertainty(o.uncertainty);
+        auto d = [](const input_distribution& x, const char* applies) {
+            switch (x.type) {
+                case input_distribution::kind::normal: return json{{"applies_as", applies}, {"distribution", "normal"}, {"mean", x.a}, {"sd", x.b}};
+                case input_distribution::kind::uniform: return json{{"applies_as", applies}, {"distribution", "uniform"}, {"min", x.a}, {"max", x.b}};
+                default: return json{{"applies_as", applies}, {"distribution", "none"}};
+            }
+        };
+        out["summary"]["inside_band"] = inside_band;
+        out["uncertainty"] = {{"samples", o.samples},
+                              {"seed", o.seed},
+                              {"file", o.uncertainty},
+                              {"percentiles", "nearest rank: P_q = the value of rank ceil(q n) of the n sample means"},
+                              {"band_rule", "inside when P5 - u <= measured <= P95 + u (u: the measured value's uncertainty)"},
+                              {"inputs",
+                               {{"thickness", d(u.thickness, "factor on the nominal")},
+                                {"flexural_strength", d(u.flexural_strength, "value [Pa]")},
+                                {"friction", d(u.friction, "factor on the nominal")},
+                                {"drift_deg", d(u.drift_deg, "offset on the commanded drift [deg] (constant-radius cases)")}}}};
+    }
+    return out;
 }
 
-std::string report_html(const validate_options& o, const case_index& ix, const comparisons& cmp,
+std::string report_html(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
                         const std::vector<check_row>& check_rows, const std::vector<figure>& figs, std::size_t n_cases,
                         double lam) {
     std::string h;
@@ -106,15 +149,51 @@ std::string report_html(const validate_options& o, const case_index& ix, const c
     h += "<p>The hull is the Terry Fox-<i>like</i> parametric hull (hulls/README.md: its shape values are assumed), so no number here "
          "is a prediction for the real ship until the real lines are used.</p>\n";
     if (!cmp.cmp.empty()) {
+        const bool with_band = !bd.empty();
         h += "<h2>Measured vs predicted</h2>\n<table><tr><th class=l>case</th><th class=l>quantity</th><th>measured (SI)</th><th>"
-             "uncertainty</th><th>predicted</th><th>error</th><th>error [%]</th><th>tolerance [%]</th><th class=l>verdict</th><th class=l>"
-             "source</th></tr>\n";
-        for (const auto& c : cmp.cmp)
+             "uncertainty</th><th>predicted</th><th>error</th><th>error [%]</th><th>tolerance [%]</th><th class=l>verdict</th>";
+        if (with_band) h += "<th>P5 − u … P95 + u</th><th class=l>band verdict</th>";
+        h += "<th class=l>source</th></tr>\n";
+        for (const auto& c : cmp.cmp) {
             h += fmt::format("<tr><td class=l>{}</td><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}</td><td>{:.0f}</td>"
-                             "<td class=l><span class={}>{}</span></td><td class=l>{}</td></tr>\n",
+                             "<td class=l><span class={}>{}</span></td>",
                              html_escape(c.measured.case_id), html_escape(c.measured.quantity), fmtg(c.measured.value), fmtg(c.measured.uncertainty),
                              fmtg(c.predicted), fmtg(c.error), 100 * c.relative_error, 100 * c.measured.tolerance, c.inside ? "ok" : "bad",
-                             c.inside ? "inside" : "outside", html_escape(c.measured.source));
+                             c.inside ? "inside" : "outside");
+            if (with_band) {
+                if (const quantity_band* b = band_of(bd, c.measured.case_id, c.measured.quantity)) {
+                    const band_verdict v = judge_band(*b, c.measured);
+                    h += fmt::format("<td>{} … {}</td><td class=l><span class={}>{}</span></td>", fmtg(v.lo), fmtg(v.hi), v.inside ? "ok" : "bad",
+                                     v.inside ? "inside" : "outside");
+                } else {
+                    h += "<td>—</td><td class=l>—</td>";
+                }
+            }
+            h += fmt::format("<td class=l>{}</td></tr>\n", html_escape(c.measured.source));
+        }
+        h += "</table>\n";
+        if (with_band)
+            h += "<p class=cap>Band verdict: the measured value against the P5–P95 band of the samples widened by the value's own "
+                 "uncertainty u on each side (P5 − u ≤ measured ≤ P95 + u); the tolerance verdict is today's rule.</p>\n";
+    }
+    if (!bd.empty()) {
+        const auto& first = bd.begin()->second;
+        h += fmt::format("<h2>Uncertainty bands</h2>\n<p>{} Monte-Carlo samples per case (seed {}{}): the inputs drawn from their "
+                         "uncertainties (validation/README.md, \"Uncertainty bands\"), each sample a whole run; P5 / P50 / P95 of the "
+                         "steady-window means (nearest rank). The figures draw the P5–P95 band (shaded) and P50 (dotted).</p>\n",
+                         first.n, o.seed, o.uncertainty.empty() ? ", default uncertainties" : ", uncertainties from <code>" + html_escape(o.uncertainty) + "</code>");
+        h += "<table><tr><th class=l>case</th><th>X nominal [N]</th><th>X P5 / P50 / P95 [N]</th><th>Y nominal [N]</th><th>Y P5 / P50 / P95 "
+             "[N]</th><th>N nominal [N m]</th><th>N P5 / P50 / P95 [N m]</th></tr>\n";
+        for (const auto& [id, b] : bd) {
+            if (!ix.has(id)) continue;
+            const auto& r = ix.res(id);
+            auto trio = [&](const char* k) {
+                const quantity_band& q = b.q.at(k);
+                return fmtg(q.p5) + " / " + fmtg(q.p50) + " / " + fmtg(q.p95);
+            };
+            h += fmt::format("<tr><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", html_escape(id),
+                             fmtg(r.total.X.mean), trio("total.X"), fmtg(r.total.Y.mean), trio("total.Y"), fmtg(r.total.N.mean), trio("total.N"));
+        }
         h += "</table>\n";
     }
     if (!cmp.not_run.empty())

@@ -3,6 +3,7 @@
 // comparison with measured data, the numerical checks, the figures (validate_figures.cpp), and
 // results.json and report.html (validate_report.cpp). Internal to the CLI.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -27,6 +28,8 @@ struct job {
     bool write_dir = true;  ///< matrix cases get a run directory; checks run in memory
     ihi::run_result r;
     std::string error;
+    std::string sample_of;  ///< Monte-Carlo sample of this matrix case ("" for the nominal run or a check)
+    int sample = -1;        ///< its index (0 .. samples - 1)
 };
 
 /// A numerical check run: its job id, the matrix case it is compared with, what it changes.
@@ -46,6 +49,7 @@ struct matrix {
     std::vector<std::string> all_ids;
     std::map<std::string, ihi::scenario> base;  ///< every case, loaded (checks start from them)
     std::vector<job> jobs;
+    std::vector<job> samples;  ///< the Monte-Carlo samples of the matrix cases (--samples)
     std::vector<ihi::measured_value> measured;
 };
 
@@ -70,6 +74,9 @@ struct comparisons {
     std::vector<ihi::measured_value> not_run;
     int inside() const;
 };
+
+struct case_band;
+using bands = std::map<std::string, case_band>;  ///< by case id
 
 /// A figure of the report and its caption.
 using figure = std::pair<chart, std::string>;
@@ -115,6 +122,64 @@ json shard_json(const validate_options& o, const shard_spec& s, const std::vecto
 /// `ihi validate merge` (run_validate_merge).
 int merge_shards(const validate_merge_options& mo);
 
+/// One uncertain input: `none` (nominal), normal (a = mean, b = sd) or uniform on [a, b].
+struct input_distribution {
+    enum class kind { none, normal, uniform };
+    kind type = kind::none;
+    double a = 0.0, b = 0.0;
+};
+
+/// The input uncertainties of the Monte-Carlo samples (validation/README.md, "Uncertainty
+/// bands"): thickness as a factor on the nominal, flexural strength as the value [Pa], friction
+/// as a factor on the nominal, drift_deg as an offset added to the commanded drift [deg].
+struct uncertainty_def {
+    input_distribution thickness, flexural_strength, friction, drift_deg;
+};
+
+/// The defaults: thickness normal (1, 0.025); flexural strength uniform 31.5-35 kPa; friction
+/// factor uniform 0.5-2; drift offset uniform -3.8..+3.8 deg.
+uncertainty_def default_uncertainty();
+
+/// The defaults with the tables of a TOML file replacing them ("" = the defaults). Errors name
+/// `FILE:LINE:COL: KEY.FIELD: problem (allowed: ...)` (ihi::error{invalid_input}).
+uncertainty_def load_uncertainty(const std::string& path);
+
+/// The drawn inputs of one sample of one case (a function of seed, case id and sample only).
+struct sampled_inputs {
+    double thickness_factor = 1.0, flexural_strength = 0.0, friction_factor = 1.0, drift_offset_deg = 0.0;
+};
+sampled_inputs sample_inputs(const uncertainty_def& u, std::uint64_t seed, const std::string& case_id, int sample);
+
+/// The quick shortening of the statistics window (--quick), as load_matrix applies it.
+void shorten_for_quick(const validate_options& o, ihi::scenario& s);
+
+/// o.samples jobs per matrix case of mx.jobs (in memory, id "CASE#0007"), ordered by case id
+/// and sample.
+std::vector<job> sample_jobs(const validate_options& o, const matrix& mx, const uncertainty_def& u);
+
+/// P5 / P50 / P95 (nearest rank) of one steady-window mean over the samples of a case.
+struct quantity_band {
+    double p5 = 0, p50 = 0, p95 = 0;
+};
+/// The bands of one case: "total.X", "breaking.Y", ..., "channel_width"; n samples.
+struct case_band {
+    int n = 0;
+    std::map<std::string, quantity_band> q;
+};
+/// The bands of every case with samples among `jobs`.
+bands compute_bands(const std::vector<job>& jobs);
+
+/// The band of a measured quantity ("X", "Y", "N", "channel_width") of a case, or null.
+const quantity_band* band_of(const bands& b, const std::string& case_id, const std::string& quantity);
+
+/// A measured value against the band widened by its own uncertainty u: inside when
+/// P5 - u <= measured <= P95 + u.
+struct band_verdict {
+    double lo = 0, hi = 0;
+    bool inside = false;
+};
+band_verdict judge_band(const quantity_band& b, const ihi::measured_value& m);
+
 /// Compares every measured value with the prediction of its case.
 comparisons compare_measured(const std::vector<ihi::measured_value>& measured, const case_index& ix);
 
@@ -125,14 +190,14 @@ std::vector<check_row> numerical_checks(const std::vector<check_def>& checks, co
 /// Figures 1-6 from the results and the run directories under `runs_dir`; `lam` is the scale
 /// ratio of the matrix (full-scale axes).
 std::vector<figure> make_figures(const case_index& ix, const std::map<std::string, ihi::scenario>& base,
-                                 const comparisons& cmp, const fs::path& runs_dir, double lam);
+                                 const comparisons& cmp, const bands& bd, const fs::path& runs_dir, double lam);
 
 /// results.json: every matrix case's predictions, the comparisons and the numerical checks.
-json results_json(const validate_options& o, const case_index& ix, const comparisons& cmp,
+json results_json(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
                   const std::vector<check_row>& check_rows, std::size_t n_measured);
 
 /// report.html (self-contained): `n_cases` matrix cases, the figures and the check table.
-std::string report_html(const validate_options& o, const case_index& ix, const comparisons& cmp,
+std::string report_html(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
                         const std::vector<check_row>& check_rows, const std::vector<figure>& figs, std::size_t n_cases,
                         double lam);
 

@@ -118,8 +118,9 @@ ihi::run_result result_of(const json& j) {
 
 // The options that decide the jobs and the report (not -j, not -o).
 json options_json(const validate_options& o) {
-    return json{{"matrix", o.matrix}, {"measured", o.measured}, {"cases", o.cases},
-                {"quick", o.quick},   {"checks", o.checks},     {"sets", o.sets}};
+    return json{{"matrix", o.matrix}, {"measured", o.measured}, {"cases", o.cases},     {"quick", o.quick},
+                {"checks", o.checks}, {"sets", o.sets},         {"samples", o.samples}, {"seed", o.seed},
+                {"uncertainty", o.uncertainty}};
 }
 
 validate_options options_of(const json& j, const std::string& out) {
@@ -130,6 +131,9 @@ validate_options options_of(const json& j, const std::string& out) {
     o.quick = j.at("quick").get<bool>();
     o.checks = j.at("checks").get<bool>();
     o.sets = j.at("sets").get<std::vector<std::string>>();
+    o.samples = j.at("samples").get<int>();
+    o.seed = j.at("seed").get<std::uint64_t>();
+    o.uncertainty = j.at("uncertainty").get<std::string>();
     o.out = out;
     return o;
 }
@@ -173,6 +177,10 @@ std::string input_fingerprint(const validate_options& o) {
     if (!o.measured.empty()) {
         fnv1a(h, "measured\n");
         fnv1a(h, read_text(o.measured));
+    }
+    if (!o.uncertainty.empty()) {
+        fnv1a(h, "uncertainty\n");
+        fnv1a(h, read_text(o.uncertainty));
     }
     return fmt::format("fnv1a64:{:016x}", h);
 }
@@ -250,10 +258,12 @@ int merge_shards(const validate_merge_options& mo) {
     matrix mx = load_matrix(o);
     const std::vector<check_def> checks = add_checks(o, mx);
     order_jobs(mx.jobs);
+    mx.samples = sample_jobs(o, mx, load_uncertainty(o.uncertainty));
     if (input_fingerprint(o) != first.j.at("inputs").get<std::string>())
         bad(o.matrix + (o.measured.empty() ? "" : " or " + o.measured) + ": changed since the shards ran (fingerprint differs)");
     json ids = json::array();
     for (const auto& j : mx.jobs) ids.push_back(j.id);
+    for (const auto& j : mx.samples) ids.push_back(j.id);
     if (ids != first.j.at("jobs")) bad("the jobs of the shards differ from those of " + o.matrix + " now");
     std::map<std::string, std::pair<const json*, std::string>> by_id;  // result, shard dir
     for (const auto& s : shards)
@@ -262,14 +272,18 @@ int merge_shards(const validate_merge_options& mo) {
             if (!by_id.emplace(id, std::make_pair(&r.at("result"), s.dir)).second)
                 bad(fmt::format("overlapping shards: case {} is in {} and {}", id, by_id.at(id).second, s.dir));
         }
-    for (auto& j : mx.jobs) {
+    std::vector<job*> every;
+    for (auto& j : mx.jobs) every.push_back(&j);
+    for (auto& j : mx.samples) every.push_back(&j);
+    for (job* jp : every) {
+        job& j = *jp;
         const auto it = by_id.find(j.id);
         if (it == by_id.end()) bad("case " + j.id + " is in no shard");
         j.r = result_of(*it->second.first);
         if (j.write_dir && !fs::is_directory(fs::path(it->second.second) / "runs" / j.id))
             bad(fmt::format("{}: runs/{} is missing", it->second.second, j.id));
     }
-    if (by_id.size() != mx.jobs.size()) bad("the shards hold results of cases that are not jobs of this validation");
+    if (by_id.size() != every.size()) bad("the shards hold results of cases that are not jobs of this validation");
 
     ihi::output_directory staging(o.out, "results.json", "an ihi validate output");
     const fs::path tmp(staging.path());

@@ -492,6 +492,97 @@ TEST(CliValidate, TwoShardsMergedEqualOneRun) {
     fs::remove_all(dir);
 }
 
+TEST(CliValidate, SamplesGiveDeterministicBandsAroundTheNominal) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_samples";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string base = "validate --quick --no-checks --matrix " + ihi::test::source_path("validation/terry_fox") +
+                             " --cases straight_v030,drift_r10_v030_p05";
+    auto results = [&](const fs::path& out) { return nlohmann::json::parse(slurp(out / "results.json")); };
+    auto band = [](const nlohmann::json& c, const char* q) { return c["uncertainty"]["total"][q]; };
+
+    // 1. One sample at the nominal values (every input "none") is the nominal run, bit for bit.
+    const fs::path none = dir / "none.toml";
+    std::ofstream(none) << "[thickness]\ndistribution = \"none\"\n[flexural_strength]\ndistribution = \"none\"\n"
+                        << "[friction]\ndistribution = \"none\"\n[drift_deg]\ndistribution = \"none\"\n";
+    result r = run(base + " --samples 1 --uncertainty " + none.string() + " -o " + (dir / "n1").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const auto& c : results(dir / "n1")["cases"])
+        for (const char* q : {"X_N", "Y_N", "N_Nm"}) {
+            const double nominal = c["predicted"]["total"][q].get<double>();
+            for (const char* p : {"p5", "p50", "p95"}) EXPECT_EQ(band(c, q)[p].get<double>(), nominal) << c["case_id"] << " " << q << " " << p;
+        }
+
+    // 2. Symmetric uncertainties (thickness normal, 5 %; strength uniform 30-33 kPa about the
+    // nominal 31.5 kPa; drift +-2 deg): the resistance grows with both, so the band of straight
+    // ahead holds the nominal; every band has a width.
+    const fs::path sym = dir / "sym.toml";
+    std::ofstream(sym) << "[thickness]\ndistribution = \"normal\"\nmean = 1.0\nsd = 0.05\n"
+                       << "[flexural_strength]\ndistribution = \"uniform\"\nmin = 30.0e3\nmax = 33.0e3\n"
+                       << "[friction]\ndistribution = \"none\"\n[drift_deg]\ndistribution = \"uniform\"\nmin = -2.0\nmax = 2.0\n";
+    const std::string sampled = base + " --samples 6 --uncertainty " + sym.string();
+    r = run(sampled + " --seed 3 -j 2 -o " + (dir / "a").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("12 sample runs (6 per case, seed 3); measured cost of one case "), std::string::npos) << r.output;
+    const auto ja = results(dir / "a");
+    for (const auto& c : ja["cases"]) {
+        const auto b = band(c, "X_N");
+        EXPECT_LT(b["p5"].get<double>(), b["p50"].get<double>()) << c["case_id"];
+        EXPECT_LT(b["p50"].get<double>(), b["p95"].get<double>()) << c["case_id"];
+        EXPECT_EQ(c["uncertainty"]["samples"], 6);
+        if (c["case_id"] == "straight_v030") {
+            const double x = c["predicted"]["total"]["X_N"].get<double>();
+            EXPECT_LE(b["p5"].get<double>(), x);
+            EXPECT_GE(b["p95"].get<double>(), x);
+        }
+    }
+    // 3. The same seed gives the same bytes (but for the timing fields), on another thread
+    // count and split into shards; another seed other bands.
+    r = run(sampled + " --seed 3 -j 1 -o " + (dir / "b").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(validation_without_timing(dir / "a") == validation_without_timing(dir / "b"));
+    for (const char* k : {"1/2", "2/2"}) {
+        r = run(sampled + " --seed 3 --shard " + std::string(k) + " -o " + (dir / ("s" + std::string(1, k[0]))).string());
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    r = run("validate merge " + (dir / "s1").string() + " " + (dir / "s2").string() + " -o " + (dir / "m").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(validation_without_timing(dir / "a") == validation_without_timing(dir / "m"));
+    r = run(sampled + " --seed 4 -o " + (dir / "c").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(band(results(dir / "c")["cases"][0], "X_N"), band(ja["cases"][0], "X_N"));
+    // The report draws the bands and lists them.
+    const std::string html = slurp(dir / "a" / "report.html");
+    EXPECT_NE(html.find("<h2>Uncertainty bands</h2>"), std::string::npos);
+    EXPECT_NE(html.find("stroke-dasharray=\"1.5,3\""), std::string::npos);  // P50, dotted
+    EXPECT_NE(html.find("P5–P95 (6 samples)"), std::string::npos);
+
+    // 4. Errors in the uncertainty file name the file, line, key and allowed range; nothing runs.
+    const fs::path badf = dir / "bad.toml";
+    for (const auto& [text, msg] : std::vector<std::pair<std::string, std::string>>{
+             {"[thickness]\ndistribution = \"normal\"\nmean = 1.0\nsd = 0.7\n",
+              ":4:6: thickness.sd: 0.7 is out of range (allowed: [0, 0.1]; thickness is the factor on the nominal thickness)"},
+             {"[flexural_strength]\ndistribution = \"uniform\"\nmin = 35e3\nmax = 31.5e3\n",
+              ":4:7: flexural_strength.max: 31500 is below min 35000 (allowed: max >= min)"},
+             {"[friction]\ndistribution = \"lognormal\"\n",
+              ":2:16: friction.distribution: 'lognormal' is not a distribution (allowed: \"normal\", \"uniform\", \"none\")"},
+             {"[drift]\ndistribution = \"none\"\n", ":1:1: drift: unknown input (allowed: thickness, flexural_strength, friction, drift_deg)"},
+             {"[drift_deg]\ndistribution = \"uniform\"\nmin = -3.8\n", "drift_deg.max: missing (a uniform distribution needs min and max)"},
+             {"[thickness]\ndistribution = \"normal\"\nmean = 1.0\nsd = 0.02\nsigma = 0.1\n",
+              ":5:9: thickness.sigma: not a field of a normal distribution (allowed: distribution, mean, sd)"}}) {
+        std::ofstream(badf) << text;
+        r = run(base + " --samples 2 --uncertainty " + badf.string() + " -o " + (dir / "bad").string());
+        EXPECT_EQ(r.code, 2) << text;
+        EXPECT_NE(r.output.find(badf.string()), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(msg), std::string::npos) << r.output;
+    }
+    r = run(base + " --uncertainty " + sym.string() + " -o " + (dir / "bad").string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("--uncertainty: needs --samples N"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+    fs::remove_all(dir);
+}
+
 TEST(Cli, RealtimePacesTheRunAgainstTheWallClock) {
     // 1.5 s of simulated time at dt = 0.01 s: paced, the run cannot finish in less than 1.5 s of
     // wall time (a lower bound: it holds on any machine); every step is reported as paced.
