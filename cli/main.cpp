@@ -224,6 +224,7 @@ int main(int argc, char** argv) {
     val->add_flag("--quick", vo.quick, "statistics windows cut to a quarter (for tests)");
     bool no_checks = false;
     val->add_flag("--no-checks", no_checks, "skip the numerical checks (dt, segments, Froude scaling)");
+    val->add_option("--conditions", vo.conditions, "as-run conditions CSV: each listed case also runs at its measured ice, speed and drift (validation/README.md)");
     val->add_option("--samples", vo.samples, "Monte-Carlo samples per case over the input uncertainties (P5/P50/P95 bands; validation/README.md)")
         ->check(CLI::Range(1, 100000));
     val->add_option("--seed", vo.seed, "seed of the samples (default 1): the same seed gives the same bytes");
@@ -269,6 +270,7 @@ int main(int argc, char** argv) {
                                       {*val && matrix_given, &vo.matrix},
                                       {*val && !vo.measured.empty(), &vo.measured},
                                       {*val && !vo.uncertainty.empty(), &vo.uncertainty},
+                                      {*val && !vo.conditions.empty(), &vo.conditions},
                                       {*fmu && !fo.scenario.empty(), &fo.scenario},
                                       {*swc.cmd && !swc.file.empty(), &swc.file}}) {
         if (path->empty()) continue;

@@ -78,10 +78,17 @@ int pool_threads(int jobs_option, std::size_t n) {
 void run_jobs(std::vector<job>& jobs, std::size_t n_checks, int jobs_option, const fs::path& runs_dir,
               const std::atomic<bool>* cancel, bool samples = false) {
     const int threads = pool_threads(jobs_option, jobs.size());
-    if (samples)
+    if (samples) {
         fmt::print("ihi validate: {} sample runs on {} threads\n", jobs.size(), threads);
-    else
-        fmt::print("ihi validate: {} cases + {} check runs on {} threads\n", jobs.size() - n_checks, n_checks, threads);
+    } else {
+        const auto n_as_run = static_cast<std::size_t>(
+            std::count_if(jobs.begin(), jobs.end(), [](const job& j) { return !j.as_run_of.empty(); }));
+        if (n_as_run)
+            fmt::print("ihi validate: {} cases + {} as-run runs + {} check runs on {} threads\n", jobs.size() - n_checks - n_as_run, n_as_run,
+                       n_checks, threads);
+        else
+            fmt::print("ihi validate: {} cases + {} check runs on {} threads\n", jobs.size() - n_checks, n_checks, threads);
+    }
     std::mutex print_mutex;
     int done = 0;
     const auto outcomes = ihi::run_case_pool(
@@ -161,11 +168,15 @@ matrix load_matrix(const validate_options& o) {
                                                               "prescribed manoeuvres only (run it with ihi run)", files[i].string(), ihi::manoeuvre_type(s)));
         shorten_for_quick(o, s);
         mx.base[mx.all_ids[i]] = s;
-        if (selected(mx.all_ids[i], globs)) mx.jobs.push_back({mx.all_ids[i], s, true, {}, {}, {}, -1});
+        if (selected(mx.all_ids[i], globs)) mx.jobs.push_back({mx.all_ids[i], s, true, {}, {}, {}, -1, {}});
     }
     if (mx.jobs.empty())
         throw ihi::error(ihi::errc::invalid_input, "--cases: '" + o.cases + "' selects no case of " + o.matrix);
     if (!o.measured.empty()) mx.measured = ihi::load_measured(o.measured, mx.all_ids);
+    if (!o.conditions.empty()) {
+        mx.conditions = load_conditions(o.conditions, mx.base);
+        add_as_run_jobs(o, mx);
+    }
     return mx;
 }
 
@@ -180,16 +191,16 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
     auto need_base = [&](const std::string& id) {
         for (const auto& j : jobs)
             if (j.id == id) return;
-        jobs.push_back({id, base.at(id), true, {}, {}, {}, -1});
+        jobs.push_back({id, base.at(id), true, {}, {}, {}, -1, {}});
     };
     for (const std::string b : {"straight_v030", "turn_r10_v030"}) {
         if (!base.count(b)) continue;
         need_base(b);
-        job h{"check_dt_" + b, base.at(b), false, {}, {}, {}, -1};
+        job h{"check_dt_" + b, base.at(b), false, {}, {}, {}, -1, {}};
         h.sc.model.dt *= 0.5;
         jobs.push_back(h);
         checks.push_back({h.id, b, "dt halved"});
-        job g{"check_segments_" + b, base.at(b), false, {}, {}, {}, -1};
+        job g{"check_segments_" + b, base.at(b), false, {}, {}, {}, -1, {}};
         g.sc.model.options.segments_per_side *= 2;
         jobs.push_back(g);
         checks.push_back({g.id, b, "segments per side doubled"});
@@ -199,7 +210,7 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
         fs::path full = fs::path(o.matrix) / "../../hulls/terry_fox_full.toml";
         if (fs::exists(full)) {
             const double lam = lambda_of(m), sl = std::sqrt(lam);
-            job f{"check_froude_straight_v030", m, false, {}, {}, {}, -1};
+            job f{"check_froude_straight_v030", m, false, {}, {}, {}, -1, {}};
             f.sc.model.hull = ihi::load_hull(full.string());
             // The same (model) ice, Froude-scaled: values left derived (0, NaN) stay derived,
             // at the full-scale hull's scale.
@@ -283,10 +294,10 @@ report_counts write_report(const validate_options& o, const matrix& mx, const st
     const std::vector<check_row> check_rows = numerical_checks(checks, ix, mx.base);
     const double lam = lambda_of(mx.jobs.front().sc);
     const std::vector<figure> figs = make_figures(ix, mx.base, cmp, bd, dir / "runs", lam);
-    const json results = results_json(o, ix, cmp, bd, check_rows, mx.measured.size());
+    const json results = results_json(o, ix, cmp, bd, mx.conditions, check_rows, mx.measured.size());
     write_file(dir / "results.json", results.dump(2) + "\n");
     const std::size_t n_cases = results["cases"].size();
-    write_file(dir / "report.html", report_html(o, ix, cmp, bd, check_rows, figs, n_cases, lam));
+    write_file(dir / "report.html", report_html(o, ix, cmp, bd, mx.conditions, check_rows, figs, n_cases, lam));
     report_counts c;
     c.cases = n_cases;
     c.check_rows = check_rows.size();

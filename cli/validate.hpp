@@ -8,6 +8,7 @@
 struct validate_options {
     std::string matrix = "validation/terry_fox";  ///< folder of scenario files (one case each)
     std::string measured;                         ///< measured-data CSV (optional)
+    std::string conditions;                       ///< as-run conditions CSV (optional)
     std::string cases;                            ///< comma-separated globs over case ids (empty = all)
     int jobs = 0;                                 ///< parallel simulations (0 = one per core)
     std::string out;                              ///< output directory

@@ -17,10 +17,21 @@ std::string fmtg(double v, int sig = 4) { return std::isfinite(v) ? fmt::format(
 // A mean that is zero to within rounding against `scale` (Y of a straight run: 1e-15 N) as 0.
 double zero_noise(double v, double scale) { return std::abs(v) <= 1e-9 * std::abs(scale) ? 0.0 : v; }
 
+// The as-run run of a case and its conditions, or nulls.
+std::pair<const job*, const as_run_conditions*> as_run(const case_index& ix, const std::vector<as_run_conditions>& cond,
+                                                       const std::string& id) {
+    for (const auto& c : cond)
+        if (c.case_id == id) {
+            for (const auto& j : ix.jobs())
+                if (j.as_run_of == id) return {&j, &c};
+        }
+    return {nullptr, nullptr};
+}
+
 }  // namespace
 
 json results_json(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
-                  const std::vector<check_row>& check_rows, std::size_t n_measured) {
+                  const std::vector<as_run_conditions>& cond, const std::vector<check_row>& check_rows, std::size_t n_measured) {
     int inside_band = 0;
     json cases = json::array();
     for (const auto& j : ix.jobs()) {
@@ -56,6 +67,19 @@ json results_json(const validate_options& o, const case_index& ix, const compari
             u["channel_width_m"] = q("channel_width");
             c["uncertainty"] = u;
         }
+        const auto [ar, ac] = as_run(ix, cond, j.id);
+        if (ar) {
+            json v = json::object();
+            for (const auto& [k, x] : ac->values) v[k] = x;
+            c["as_run"] = {{"conditions", v},
+                           {"source", ac->source},
+                           {"predicted",
+                            {{"total", stats(ar->r.total)},
+                             {"breaking", stats(ar->r.breaking)},
+                             {"clearing", stats(ar->r.clearing)},
+                             {"buoyancy", stats(ar->r.buoyancy)},
+                             {"channel_width_m", {{"mean", ar->r.channel_width_mean}, {"min", ar->r.channel_width_min}, {"max", ar->r.channel_width_max}}}}}};
+        }
         json m = json::array();
         for (const auto& x : cmp.cmp)
             if (x.measured.case_id == j.id) {
@@ -70,6 +94,12 @@ json results_json(const validate_options& o, const case_index& ix, const compari
                              {"tolerance", x.measured.tolerance},
                              {"allowed_si", x.allowed},
                              {"inside_tolerance", x.inside}});
+                if (ar) {
+                    const ihi::comparison a = ihi::compare(x.measured, ihi::predicted_value(ar->r, x.measured.quantity));
+                    m.back()["as_run_predicted_si"] = a.predicted;
+                    m.back()["as_run_error_si"] = a.error;
+                    m.back()["as_run_inside_tolerance"] = a.inside;
+                }
                 if (const quantity_band* b = band_of(bd, j.id, x.measured.quantity)) {
                     const band_verdict v = judge_band(*b, x.measured);
                     m.back()["band_p50_si"] = b->p50;
@@ -120,7 +150,7 @@ json results_json(const validate_options& o, const case_index& ix, const compari
 }
 
 std::string report_html(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
-                        const std::vector<check_row>& check_rows, const std::vector<figure>& figs, std::size_t n_cases,
+                        const std::vector<as_run_conditions>& cond, const std::vector<check_row>& check_rows, const std::vector<figure>& figs, std::size_t n_cases,
                         double lam) {
     std::string h;
     h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ihi validation report: Terry Fox matrix</title>\n<style>\n"
@@ -152,6 +182,8 @@ std::string report_html(const validate_options& o, const case_index& ix, const c
         const bool with_band = !bd.empty();
         h += "<h2>Measured vs predicted</h2>\n<table><tr><th class=l>case</th><th class=l>quantity</th><th>measured (SI)</th><th>"
              "uncertainty</th><th>predicted</th><th>error</th><th>error [%]</th><th>tolerance [%]</th><th class=l>verdict</th>";
+        const bool with_as_run = !cond.empty();
+        if (with_as_run) h += "<th>predicted at the as-run conditions</th><th class=l>as-run verdict</th>";
         if (with_band) h += "<th>P5 − u … P95 + u</th><th class=l>band verdict</th>";
         h += "<th class=l>source</th></tr>\n";
         for (const auto& c : cmp.cmp) {
@@ -160,6 +192,15 @@ std::string report_html(const validate_options& o, const case_index& ix, const c
                              html_escape(c.measured.case_id), html_escape(c.measured.quantity), fmtg(c.measured.value), fmtg(c.measured.uncertainty),
                              fmtg(c.predicted), fmtg(c.error), 100 * c.relative_error, 100 * c.measured.tolerance, c.inside ? "ok" : "bad",
                              c.inside ? "inside" : "outside");
+            if (with_as_run) {
+                if (const job* ar = as_run(ix, cond, c.measured.case_id).first) {
+                    const ihi::comparison a = ihi::compare(c.measured, ihi::predicted_value(ar->r, c.measured.quantity));
+                    h += fmt::format("<td>{}</td><td class=l><span class={}>{}</span></td>", fmtg(a.predicted), a.inside ? "ok" : "bad",
+                                     a.inside ? "inside" : "outside");
+                } else {
+                    h += "<td>—</td><td class=l>— (nominal only)</td>";
+                }
+            }
             if (with_band) {
                 if (const quantity_band* b = band_of(bd, c.measured.case_id, c.measured.quantity)) {
                     const band_verdict v = judge_band(*b, c.measured);
@@ -175,6 +216,27 @@ std::string report_html(const validate_options& o, const case_index& ix, const c
         if (with_band)
             h += "<p class=cap>Band verdict: the measured value against the P5–P95 band of the samples widened by the value's own "
                  "uncertainty u on each side (P5 − u ≤ measured ≤ P95 + u); the tolerance verdict is today's rule.</p>\n";
+    }
+    if (!cond.empty()) {
+        h += fmt::format("<h2>As-run conditions</h2>\n<p>From <code>{}</code>: each listed case run again at the ice, speed and drift "
+                         "of its test (empty cells: the nominal value), labelled <b>as run</b>, beside the <b>nominal</b> prediction of "
+                         "the matrix. The figures show the nominal predictions.</p>\n<table><tr><th class=l>case</th><th class=l>as-run "
+                         "conditions (SI)</th><th>X nominal / as run [N]</th><th>Y nominal / as run [N]</th><th>N nominal / as run [N m]"
+                         "</th><th class=l>source</th></tr>\n",
+                         html_escape(o.conditions));
+        for (const auto& c : cond) {
+            const job* ar = as_run(ix, cond, c.case_id).first;
+            if (!ar || !ix.has(c.case_id)) continue;
+            const auto& r = ix.res(c.case_id);
+            std::string vals;
+            for (const auto& [k, v] : c.values) vals += (vals.empty() ? "" : ", ") + k + " = " + fmtg(v, 5);
+            h += fmt::format("<tr><td class=l>{}</td><td class=l>{}</td><td>{} / {}</td><td>{} / {}</td><td>{} / {}</td><td class=l>{}</td></tr>\n",
+                             html_escape(c.case_id), html_escape(vals), fmtg(r.total.X.mean), fmtg(ar->r.total.X.mean),
+                             fmtg(zero_noise(r.total.Y.mean, r.total.X.mean)), fmtg(zero_noise(ar->r.total.Y.mean, ar->r.total.X.mean)),
+                             fmtg(zero_noise(r.total.N.mean, r.total.X.mean * ar->sc.model.hull.length)),
+                             fmtg(zero_noise(ar->r.total.N.mean, ar->r.total.X.mean * ar->sc.model.hull.length)), html_escape(c.source));
+        }
+        h += "</table>\n";
     }
     if (!bd.empty()) {
         const auto& first = bd.begin()->second;

@@ -30,7 +30,21 @@ struct job {
     std::string error;
     std::string sample_of;  ///< Monte-Carlo sample of this matrix case ("" for the nominal run or a check)
     int sample = -1;        ///< its index (0 .. samples - 1)
+    std::string as_run_of;  ///< the matrix case this job runs at its as-run conditions ("" otherwise)
 };
+
+/// The as-run conditions of one case (a row of the conditions CSV): the values given, as
+/// (column, SI value) and as scenario overrides (key, TOML value).
+struct as_run_conditions {
+    std::string case_id;
+    std::vector<std::pair<std::string, double>> values;
+    std::vector<std::pair<std::string, std::string>> overrides;
+    std::string source;
+    int line = 0;
+};
+
+/// The header of a conditions file (validation/README.md, "As-run conditions").
+extern const char* const conditions_header;
 
 /// A numerical check run: its job id, the matrix case it is compared with, what it changes.
 struct check_def {
@@ -51,7 +65,17 @@ struct matrix {
     std::vector<job> jobs;
     std::vector<job> samples;  ///< the Monte-Carlo samples of the matrix cases (--samples)
     std::vector<ihi::measured_value> measured;
+    std::vector<as_run_conditions> conditions;  ///< --conditions
 };
+
+/// Reads a conditions CSV (header `conditions_header`; empty cells keep the nominal value).
+/// An unknown or repeated case, a non-number, a value out of range or a column that does not
+/// fit the case's manoeuvre is `FILE:LINE: COLUMN: problem (allowed: ...)`.
+std::vector<as_run_conditions> load_conditions(const std::string& path, const std::map<std::string, ihi::scenario>& cases);
+
+/// One job per selected case with conditions: the case file read again with the as-run values
+/// (id "CASE@as_run", in memory), appended to mx.jobs.
+void add_as_run_jobs(const validate_options& o, matrix& mx);
 
 /// The jobs that ran, looked up by id.
 class case_index {
@@ -194,11 +218,11 @@ std::vector<figure> make_figures(const case_index& ix, const std::map<std::strin
 
 /// results.json: every matrix case's predictions, the comparisons and the numerical checks.
 json results_json(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
-                  const std::vector<check_row>& check_rows, std::size_t n_measured);
+                  const std::vector<as_run_conditions>& cond, const std::vector<check_row>& check_rows, std::size_t n_measured);
 
 /// report.html (self-contained): `n_cases` matrix cases, the figures and the check table.
 std::string report_html(const validate_options& o, const case_index& ix, const comparisons& cmp, const bands& bd,
-                        const std::vector<check_row>& check_rows, const std::vector<figure>& figs, std::size_t n_cases,
+                        const std::vector<as_run_conditions>& cond, const std::vector<check_row>& check_rows, const std::vector<figure>& figs, std::size_t n_cases,
                         double lam);
 
 /// Scale ratio of a scenario's hull (1 / scale).

@@ -120,7 +120,7 @@ ihi::run_result result_of(const json& j) {
 json options_json(const validate_options& o) {
     return json{{"matrix", o.matrix}, {"measured", o.measured}, {"cases", o.cases},     {"quick", o.quick},
                 {"checks", o.checks}, {"sets", o.sets},         {"samples", o.samples}, {"seed", o.seed},
-                {"uncertainty", o.uncertainty}};
+                {"uncertainty", o.uncertainty}, {"conditions", o.conditions}};
 }
 
 validate_options options_of(const json& j, const std::string& out) {
@@ -134,6 +134,7 @@ validate_options options_of(const json& j, const std::string& out) {
     o.samples = j.at("samples").get<int>();
     o.seed = j.at("seed").get<std::uint64_t>();
     o.uncertainty = j.at("uncertainty").get<std::string>();
+    o.conditions = j.at("conditions").get<std::string>();
     o.out = out;
     return o;
 }
@@ -181,6 +182,10 @@ std::string input_fingerprint(const validate_options& o) {
     if (!o.uncertainty.empty()) {
         fnv1a(h, "uncertainty\n");
         fnv1a(h, read_text(o.uncertainty));
+    }
+    if (!o.conditions.empty()) {
+        fnv1a(h, "conditions\n");
+        fnv1a(h, read_text(o.conditions));
     }
     return fmt::format("fnv1a64:{:016x}", h);
 }

@@ -196,7 +196,7 @@ std::vector<job> sample_jobs(const validate_options& o, const matrix& mx, const 
         const ihi::scenario& nominal = mx.base.at(id);
         for (int k = 0; k < o.samples; ++k) {
             const sampled_inputs x = sample_inputs(u, o.seed, id, k);
-            job j{fmt::format("{}#{:04d}", id, k), nominal, false, {}, {}, {}, -1};
+            job j{fmt::format("{}#{:04d}", id, k), nominal, false, {}, {}, {}, -1, {}};
             j.sample_of = id;
             j.sample = k;
             const ihi::ice_def ice = ihi::complete_ice(nominal.model.ice, nominal.model.hull.scale);

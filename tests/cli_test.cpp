@@ -583,6 +583,69 @@ TEST(CliValidate, SamplesGiveDeterministicBandsAroundTheNominal) {
     fs::remove_all(dir);
 }
 
+TEST(CliValidate, AsRunConditionsRunBesideTheNominalCases) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_as_run";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string header =
+        "case_id,thickness_m,flexural_strength_Pa,compressive_strength_Pa,shear_strength_Pa,speed_mps,drift_deg,source\n";
+    const fs::path cond = dir / "conditions.csv";
+    // Known answers: straight_v030 at its nominal values is the nominal run bit for bit; the
+    // p05 drift case run at drift 0 is the p00 case (the two files differ only in drift and
+    // output settings); thicker ice costs more resistance.
+    std::ofstream(cond) << header << "straight_v030,0.040,31.5e3,,,0.3,,\"sheet 3, as planned\"\n"
+                        << "straight_v060,0.044,,,,,,thicker sheet\n"
+                        << "drift_r10_v030_p05,,,,,,0.0,drift not reached\n";
+    const fs::path meas = dir / "measured.csv";
+    std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n"
+                        << "drift_r10_v030_p05,Y,-150,N,,synthetic,10\n";
+    const std::string base = "validate --quick --no-checks -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") +
+                             " --cases straight_v030,straight_v060,drift_r10_v030_p00,drift_r10_v030_p05";
+    result r = run(base + " --measured " + meas.string() + " --conditions " + cond.string() + " -o " + (dir / "out").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("4 cases + 3 as-run runs + 0 check runs"), std::string::npos) << r.output;
+    const auto j = nlohmann::json::parse(slurp(dir / "out" / "results.json"));
+    std::map<std::string, nlohmann::json> by_id;
+    for (const auto& c : j["cases"]) by_id[c["case_id"].get<std::string>()] = c;
+    EXPECT_FALSE(by_id["drift_r10_v030_p00"].contains("as_run"));
+    EXPECT_EQ(by_id["straight_v030"]["as_run"]["predicted"], by_id["straight_v030"]["predicted"]);
+    EXPECT_EQ(by_id["drift_r10_v030_p05"]["as_run"]["predicted"], by_id["drift_r10_v030_p00"]["predicted"]);
+    EXPECT_EQ(by_id["drift_r10_v030_p05"]["as_run"]["conditions"]["drift_deg"], 0.0);
+    EXPECT_LT(by_id["straight_v060"]["as_run"]["predicted"]["total"]["X_N"].get<double>(),
+              by_id["straight_v060"]["predicted"]["total"]["X_N"].get<double>());
+    // The measurement (Y = -150 N +-10 %) is far from the nominal p05 prediction (about +670 N)
+    // and inside at the as-run drift (about -142 N).
+    const auto& m = by_id["drift_r10_v030_p05"]["measured"][0];
+    EXPECT_FALSE(m["inside_tolerance"].get<bool>());
+    EXPECT_TRUE(m["as_run_inside_tolerance"].get<bool>());
+    const std::string html = slurp(dir / "out" / "report.html");
+    EXPECT_NE(html.find("<h2>As-run conditions</h2>"), std::string::npos);
+    EXPECT_NE(html.find("predicted at the as-run conditions"), std::string::npos);
+
+    // Errors name file, line, column and the allowed range; nothing runs or is written.
+    for (const auto& [row, msg] : std::vector<std::pair<std::string, std::string>>{
+             {"straight_v999,0.04,,,,,,x", ":2: case_id: unknown case 'straight_v999' (allowed: backing_v020, "},
+             {"straight_v030,-0.04,,,,,,x", ":2: thickness_m: -0.04 is out of range (allowed: (0, 5])"},
+             {"straight_v030,,abc,,,,,x", ":2: flexural_strength_Pa: 'abc' is not a finite number"},
+             {"straight_v030,,,,,,3.0,x",
+              ":2: drift_deg: case 'straight_v030' is a straight manoeuvre (allowed: drift only for constant_radius cases)"},
+             {"straight_v030,0.04,,,,,x", ":2: row: 7 fields, expected 8"},
+             {"straight_v030,0.04,,,,,,x\nstraight_v030,0.05,,,,,,y", ":3: case_id: 'straight_v030' is given twice"}}) {
+        std::ofstream(cond) << header << row << "\n";
+        r = run(base + " --conditions " + cond.string() + " -o " + (dir / "bad").string());
+        EXPECT_EQ(r.code, 2) << row;
+        EXPECT_NE(r.output.find(cond.string() + msg), std::string::npos) << r.output;
+    }
+    std::ofstream(cond) << "case_id,thickness\nstraight_v030,0.04\n";
+    r = run(base + " --conditions " + cond.string() + " -o " + (dir / "bad").string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find(cond.string() + ":1: header: 'case_id,thickness' (expected: " + header.substr(0, header.size() - 1) + ")"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+    fs::remove_all(dir);
+}
+
 TEST(Cli, RealtimePacesTheRunAgainstTheWallClock) {
     // 1.5 s of simulated time at dt = 0.01 s: paced, the run cannot finish in less than 1.5 s of
     // wall time (a lower bound: it holds on any machine); every step is reported as paced.
