@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -384,6 +385,264 @@ TEST(CliValidate, BadMeasuredFileFailsBeforeRunningAndWritesNothing) {
     EXPECT_TRUE(fs::exists(keep / "notes.txt"));
     fs::remove_all(keep);
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path(), meas);
+    fs::remove_all(dir);
+}
+
+namespace {
+// A validation output directory as text, file by file, without its timing fields (the only
+// bytes that differ between two runs of the same validation): the date line and the µs/step
+// column of report.html, wall_time_per_step_s of results.json, the performance block of each
+// run's summary.json.
+std::map<std::string, std::string> validation_without_timing(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        if (!e.is_regular_file()) continue;
+        const std::string rel = fs::relative(e.path(), dir).string();
+        std::string text = slurp(e.path());
+        const std::string name = e.path().filename().string();
+        if (name == "summary.json") {
+            auto j = nlohmann::ordered_json::parse(text);
+            j.erase("performance");
+            text = j.dump();
+        } else if (name == "results.json") {
+            auto j = nlohmann::ordered_json::parse(text);
+            for (auto& c : j["cases"]) c.erase("wall_time_per_step_s");
+            text = j.dump();
+        } else if (name == "report.html") {
+            std::istringstream in(text);
+            std::string line, kept;
+            while (std::getline(in, line)) {
+                if (line.rfind("<p>ihi ", 0) == 0) line = line.substr(line.find(" · matrix "));  // the date
+                if (line.rfind("<tr><td class=l>", 0) == 0 && line.size() > 10 &&
+                    line.compare(line.size() - 10, 10, "</td></tr>") == 0 && std::count(line.begin(), line.end(), '<') == 24)
+                    line = line.substr(0, line.rfind("<td>"));  // an "All cases" row: drop µs/step
+                kept += line + "\n";
+            }
+            text = kept;
+        }
+        files[rel] = text;
+    }
+    return files;
+}
+}  // namespace
+
+TEST(CliValidate, TwoShardsMergedEqualOneRun) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_shards";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path meas = dir / "measured.csv";
+    std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n"
+                        << "straight_v030,X,-0.1,kN,2,synthetic,\nturn_r10_v030,N,-100,N*m,,synthetic,10\n";
+    // Three cases and the five check runs (eight jobs): each shard holds cases and check runs.
+    const std::string args = "validate --quick -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") +
+                             " --cases straight_v030,turn_r10_v030,backing_v020 --measured " + meas.string();
+    result r = run(args + " -o " + (dir / "one").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(args + " --shard 2/2 -o " + (dir / "s2").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("shard 2/2: 4 of the 8 jobs"), std::string::npos) << r.output;
+    r = run(args + " --shard 1/2 -o " + (dir / "s1").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "s1" / "report.html"));
+    r = run("validate merge " + (dir / "s2").string() + " " + (dir / "s1").string() + " -o " + (dir / "merged").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto one = validation_without_timing(dir / "one"), merged = validation_without_timing(dir / "merged");
+    EXPECT_GE(one.size(), 3u * 6u + 2u);  // report, results and three run directories
+    ASSERT_EQ(one.size(), merged.size());
+    for (const auto& [name, text] : one) {
+        ASSERT_TRUE(merged.count(name)) << name;
+        EXPECT_TRUE(merged.at(name) == text) << name << " differs between the single run and the merged shards";
+    }
+    // The comparison made it through the merge (one value inside, one outside).
+    EXPECT_NE(slurp(dir / "merged" / "results.json").find("\"inside_tolerance\": 1"), std::string::npos);
+
+    // Bad shard specs and incomplete or overlapping sets: exit 2, one line, nothing written.
+    const fs::path bad = dir / "bad";
+    for (const auto& [spec, msg] : std::vector<std::pair<std::string, std::string>>{
+             {"0/2", "--shard '0/2': I must be in 1..2 (allowed: 1 <= I <= N)"},
+             {"3/2", "--shard '3/2': I must be in 1..2 (allowed: 1 <= I <= N)"},
+             {"1/0", "--shard '1/0': N must be at least 1 (allowed: 1 <= I <= N)"},
+             {"1/x", "--shard '1/x': I and N must be whole numbers (allowed: I/N with 1 <= I <= N), e.g. 1/4"},
+             {"2", "--shard '2': expected I/N (shard I of N, 1 <= I <= N), e.g. 1/4"}}) {
+        r = run(args + " --shard " + spec + " -o " + bad.string());
+        EXPECT_EQ(r.code, 2) << spec;
+        EXPECT_EQ(r.output, "ihi: " + msg + "\n") << spec;
+    }
+    const std::string s1 = (dir / "s1").string(), s2 = (dir / "s2").string();
+    for (const auto& [dirs, msg] : std::vector<std::pair<std::string, std::string>>{
+             {s1 + " " + s1 + " " + s2, "overlapping shards: 1/2 is given twice (" + s1 + " and " + s1 + ")"},
+             {s1, "missing shards: 2/2 (all of 1/2 .. 2/2 are needed)"},
+             {s1 + " " + (dir / "one").string(), (dir / "one").string() + ": not an ihi validate shard (no shard.json; write one with ihi validate --shard I/N)"}}) {
+        r = run("validate merge " + dirs + " -o " + bad.string());
+        EXPECT_EQ(r.code, 2) << dirs;
+        EXPECT_EQ(r.output, "ihi: " + msg + "\n") << dirs;
+    }
+    // A shard of another split (N = 3) does not join a 2-split.
+    r = run(args + " --shard 1/3 -o " + (dir / "t1").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run("validate merge " + s1 + " " + (dir / "t1").string() + " -o " + bad.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("shard 1/3 does not belong with " + s1 + " (shard 1/2): different N"), std::string::npos) << r.output;
+    // The measured data changed after the shards ran: refused.
+    std::ofstream(meas, std::ios::app) << "backing_v020,X,80,N,,synthetic,\n";
+    r = run("validate merge " + s1 + " " + s2 + " -o " + bad.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("changed since the shards ran"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(bad));
+    fs::remove_all(dir);
+}
+
+TEST(CliValidate, SamplesGiveDeterministicBandsAroundTheNominal) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_samples";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string base = "validate --quick --no-checks --matrix " + ihi::test::source_path("validation/terry_fox") +
+                             " --cases straight_v030,drift_r10_v030_p05";
+    auto results = [&](const fs::path& out) { return nlohmann::json::parse(slurp(out / "results.json")); };
+    auto band = [](const nlohmann::json& c, const char* q) { return c["uncertainty"]["total"][q]; };
+
+    // 1. One sample at the nominal values (every input "none") is the nominal run, bit for bit.
+    const fs::path none = dir / "none.toml";
+    std::ofstream(none) << "[thickness]\ndistribution = \"none\"\n[flexural_strength]\ndistribution = \"none\"\n"
+                        << "[friction]\ndistribution = \"none\"\n[drift_deg]\ndistribution = \"none\"\n";
+    result r = run(base + " --samples 1 --uncertainty " + none.string() + " -o " + (dir / "n1").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const auto& c : results(dir / "n1")["cases"])
+        for (const char* q : {"X_N", "Y_N", "N_Nm"}) {
+            const double nominal = c["predicted"]["total"][q].get<double>();
+            for (const char* p : {"p5", "p50", "p95"}) EXPECT_EQ(band(c, q)[p].get<double>(), nominal) << c["case_id"] << " " << q << " " << p;
+        }
+
+    // 2. Symmetric uncertainties (thickness normal, 5 %; strength uniform 30-33 kPa about the
+    // nominal 31.5 kPa; drift +-2 deg): the resistance grows with both, so the band of straight
+    // ahead holds the nominal; every band has a width.
+    const fs::path sym = dir / "sym.toml";
+    std::ofstream(sym) << "[thickness]\ndistribution = \"normal\"\nmean = 1.0\nsd = 0.05\n"
+                       << "[flexural_strength]\ndistribution = \"uniform\"\nmin = 30.0e3\nmax = 33.0e3\n"
+                       << "[friction]\ndistribution = \"none\"\n[drift_deg]\ndistribution = \"uniform\"\nmin = -2.0\nmax = 2.0\n";
+    const std::string sampled = base + " --samples 6 --uncertainty " + sym.string();
+    r = run(sampled + " --seed 3 -j 2 -o " + (dir / "a").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("12 sample runs (6 per case, seed 3); measured cost of one case "), std::string::npos) << r.output;
+    const auto ja = results(dir / "a");
+    for (const auto& c : ja["cases"]) {
+        const auto b = band(c, "X_N");
+        EXPECT_LT(b["p5"].get<double>(), b["p50"].get<double>()) << c["case_id"];
+        EXPECT_LT(b["p50"].get<double>(), b["p95"].get<double>()) << c["case_id"];
+        EXPECT_EQ(c["uncertainty"]["samples"], 6);
+        if (c["case_id"] == "straight_v030") {
+            const double x = c["predicted"]["total"]["X_N"].get<double>();
+            EXPECT_LE(b["p5"].get<double>(), x);
+            EXPECT_GE(b["p95"].get<double>(), x);
+        }
+    }
+    // 3. The same seed gives the same bytes (but for the timing fields), on another thread
+    // count and split into shards; another seed other bands.
+    r = run(sampled + " --seed 3 -j 1 -o " + (dir / "b").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(validation_without_timing(dir / "a") == validation_without_timing(dir / "b"));
+    for (const char* k : {"1/2", "2/2"}) {
+        r = run(sampled + " --seed 3 --shard " + std::string(k) + " -o " + (dir / ("s" + std::string(1, k[0]))).string());
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    r = run("validate merge " + (dir / "s1").string() + " " + (dir / "s2").string() + " -o " + (dir / "m").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(validation_without_timing(dir / "a") == validation_without_timing(dir / "m"));
+    r = run(sampled + " --seed 4 -o " + (dir / "c").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(band(results(dir / "c")["cases"][0], "X_N"), band(ja["cases"][0], "X_N"));
+    // The report draws the bands and lists them.
+    const std::string html = slurp(dir / "a" / "report.html");
+    EXPECT_NE(html.find("<h2>Uncertainty bands</h2>"), std::string::npos);
+    EXPECT_NE(html.find("stroke-dasharray=\"1.5,3\""), std::string::npos);  // P50, dotted
+    EXPECT_NE(html.find("P5–P95 (6 samples)"), std::string::npos);
+
+    // 4. Errors in the uncertainty file name the file, line, key and allowed range; nothing runs.
+    const fs::path badf = dir / "bad.toml";
+    for (const auto& [text, msg] : std::vector<std::pair<std::string, std::string>>{
+             {"[thickness]\ndistribution = \"normal\"\nmean = 1.0\nsd = 0.7\n",
+              ":4:6: thickness.sd: 0.7 is out of range (allowed: [0, 0.1]; thickness is the factor on the nominal thickness)"},
+             {"[flexural_strength]\ndistribution = \"uniform\"\nmin = 35e3\nmax = 31.5e3\n",
+              ":4:7: flexural_strength.max: 31500 is below min 35000 (allowed: max >= min)"},
+             {"[friction]\ndistribution = \"lognormal\"\n",
+              ":2:16: friction.distribution: 'lognormal' is not a distribution (allowed: \"normal\", \"uniform\", \"none\")"},
+             {"[drift]\ndistribution = \"none\"\n", ":1:1: drift: unknown input (allowed: thickness, flexural_strength, friction, drift_deg)"},
+             {"[drift_deg]\ndistribution = \"uniform\"\nmin = -3.8\n", "drift_deg.max: missing (a uniform distribution needs min and max)"},
+             {"[thickness]\ndistribution = \"normal\"\nmean = 1.0\nsd = 0.02\nsigma = 0.1\n",
+              ":5:9: thickness.sigma: not a field of a normal distribution (allowed: distribution, mean, sd)"}}) {
+        std::ofstream(badf) << text;
+        r = run(base + " --samples 2 --uncertainty " + badf.string() + " -o " + (dir / "bad").string());
+        EXPECT_EQ(r.code, 2) << text;
+        EXPECT_NE(r.output.find(badf.string()), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(msg), std::string::npos) << r.output;
+    }
+    r = run(base + " --uncertainty " + sym.string() + " -o " + (dir / "bad").string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("--uncertainty: needs --samples N"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+    fs::remove_all(dir);
+}
+
+TEST(CliValidate, AsRunConditionsRunBesideTheNominalCases) {
+    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_as_run";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string header =
+        "case_id,thickness_m,flexural_strength_Pa,compressive_strength_Pa,shear_strength_Pa,speed_mps,drift_deg,source\n";
+    const fs::path cond = dir / "conditions.csv";
+    // Known answers: straight_v030 at its nominal values is the nominal run bit for bit; the
+    // p05 drift case run at drift 0 is the p00 case (the two files differ only in drift and
+    // output settings); thicker ice costs more resistance.
+    std::ofstream(cond) << header << "straight_v030,0.040,31.5e3,,,0.3,,\"sheet 3, as planned\"\n"
+                        << "straight_v060,0.044,,,,,,thicker sheet\n"
+                        << "drift_r10_v030_p05,,,,,,0.0,drift not reached\n";
+    const fs::path meas = dir / "measured.csv";
+    std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n"
+                        << "drift_r10_v030_p05,Y,-150,N,,synthetic,10\n";
+    const std::string base = "validate --quick --no-checks -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") +
+                             " --cases straight_v030,straight_v060,drift_r10_v030_p00,drift_r10_v030_p05";
+    result r = run(base + " --measured " + meas.string() + " --conditions " + cond.string() + " -o " + (dir / "out").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("4 cases + 3 as-run runs + 0 check runs"), std::string::npos) << r.output;
+    const auto j = nlohmann::json::parse(slurp(dir / "out" / "results.json"));
+    std::map<std::string, nlohmann::json> by_id;
+    for (const auto& c : j["cases"]) by_id[c["case_id"].get<std::string>()] = c;
+    EXPECT_FALSE(by_id["drift_r10_v030_p00"].contains("as_run"));
+    EXPECT_EQ(by_id["straight_v030"]["as_run"]["predicted"], by_id["straight_v030"]["predicted"]);
+    EXPECT_EQ(by_id["drift_r10_v030_p05"]["as_run"]["predicted"], by_id["drift_r10_v030_p00"]["predicted"]);
+    EXPECT_EQ(by_id["drift_r10_v030_p05"]["as_run"]["conditions"]["drift_deg"], 0.0);
+    EXPECT_LT(by_id["straight_v060"]["as_run"]["predicted"]["total"]["X_N"].get<double>(),
+              by_id["straight_v060"]["predicted"]["total"]["X_N"].get<double>());
+    // The measurement (Y = -150 N +-10 %) is far from the nominal p05 prediction (about +670 N)
+    // and inside at the as-run drift (about -142 N).
+    const auto& m = by_id["drift_r10_v030_p05"]["measured"][0];
+    EXPECT_FALSE(m["inside_tolerance"].get<bool>());
+    EXPECT_TRUE(m["as_run_inside_tolerance"].get<bool>());
+    const std::string html = slurp(dir / "out" / "report.html");
+    EXPECT_NE(html.find("<h2>As-run conditions</h2>"), std::string::npos);
+    EXPECT_NE(html.find("predicted at the as-run conditions"), std::string::npos);
+
+    // Errors name file, line, column and the allowed range; nothing runs or is written.
+    for (const auto& [row, msg] : std::vector<std::pair<std::string, std::string>>{
+             {"straight_v999,0.04,,,,,,x", ":2: case_id: unknown case 'straight_v999' (allowed: backing_v020, "},
+             {"straight_v030,-0.04,,,,,,x", ":2: thickness_m: -0.04 is out of range (allowed: (0, 5])"},
+             {"straight_v030,,abc,,,,,x", ":2: flexural_strength_Pa: 'abc' is not a finite number"},
+             {"straight_v030,,,,,,3.0,x",
+              ":2: drift_deg: case 'straight_v030' is a straight manoeuvre (allowed: drift only for constant_radius cases)"},
+             {"straight_v030,0.04,,,,,x", ":2: row: 7 fields, expected 8"},
+             {"straight_v030,0.04,,,,,,x\nstraight_v030,0.05,,,,,,y", ":3: case_id: 'straight_v030' is given twice"}}) {
+        std::ofstream(cond) << header << row << "\n";
+        r = run(base + " --conditions " + cond.string() + " -o " + (dir / "bad").string());
+        EXPECT_EQ(r.code, 2) << row;
+        EXPECT_NE(r.output.find(cond.string() + msg), std::string::npos) << r.output;
+    }
+    std::ofstream(cond) << "case_id,thickness\nstraight_v030,0.04\n";
+    r = run(base + " --conditions " + cond.string() + " -o " + (dir / "bad").string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find(cond.string() + ":1: header: 'case_id,thickness' (expected: " + header.substr(0, header.size() - 1) + ")"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
     fs::remove_all(dir);
 }
 
