@@ -5,7 +5,7 @@ include(GoogleTest)
 
 # Tests reach internals through libihi/src (docs/architecture.md §7: the tree mirrors libihi/src).
 # Per-test timeouts: a hang is reported in minutes (unit 2 min, integration 10 min: generous for the
-# sanitizer build, which runs the same tests several times slower), the soak in 30.
+# sanitizer build, which runs the same tests several times slower), the soak and long tests in 30.
 # Temporary files: each test process gets TMPDIR = a directory of its own under this build tree
 # (std::filesystem::temp_directory_path() follows TMPDIR), so two build trees, or ctest -j, never
 # share a file name.
@@ -14,7 +14,7 @@ function(ihi_add_test_executable name label)
   set(timeout 600)
   if(label STREQUAL "unit")
     set(timeout 120)
-  elseif(label STREQUAL "soak")
+  elseif(label STREQUAL "soak" OR label STREQUAL "long")
     set(timeout 1800)
   endif()
   # Every GoogleTest executable fails a test whose simulations raise an undeclared warning
@@ -78,6 +78,8 @@ ihi_add_test_executable(ihi_memory_tests integration io/run_memory_test.cpp)
 
 # Long runs, not in the default `ctest -L 'unit|integration'`.
 ihi_add_test_executable(ihi_soak_tests soak soak_test.cpp)
+# Seed-averaged convergence of the cusp cycle in the R = 10 m turn (ctest -L long; ~4 min).
+ihi_add_test_executable(ihi_long_tests long cusp_convergence_long_test.cpp)
 
 # The C ABI, tested from C against the shared library.
 add_executable(ihi_c_api_test c_api_test.c)

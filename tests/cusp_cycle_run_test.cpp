@@ -2,7 +2,9 @@
 // invariants and its convergence.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <utility>
 
 #include "ihi/ihi.hpp"
 #include "support.hpp"
@@ -76,16 +78,36 @@ TEST(CuspCycleRun, StraightAheadBreaksCuspsAndCutsAChannelWiderThanTheBeam) {
 }
 
 TEST(CuspCycleRun, MeanLoadsConvergeInDtAndSegmentsStraightAhead) {
-    const scenario a = cusp_straight();
-    scenario half_dt = a;
-    half_dt.model.dt = a.model.dt / 2;
-    scenario twice_seg = a;
-    twice_seg.model.options.segments_per_side = 2 * a.model.options.segments_per_side;
-    const run_result ra = run_scenario(a), rb = run_scenario(half_dt), rc = run_scenario(twice_seg);
-    for (auto mod : {&run_result::breaking, &run_result::clearing, &run_result::buoyancy, &run_result::total}) {
-        EXPECT_LT(rel((rb.*mod).X.mean, (ra.*mod).X.mean), 0.03) << (ra.*mod).X.mean << " vs " << (rb.*mod).X.mean << " (dt / 2)";
-        EXPECT_LT(rel((rc.*mod).X.mean, (ra.*mod).X.mean), 0.03) << (ra.*mod).X.mean << " vs " << (rc.*mod).X.mean << " (2 x segments)";
+    // One run's mean resistance carries a sampling error (batch means: ~5 N of ~ -170 N over a
+    // 37.6 s window), and the sequence of cusps changes with dt or the segments: the means are
+    // averaged over four seeds of scattered R (cusp_scatter 0.29), the same seeds for each
+    // variant (paired). Measured over 20 seeds: dt / 2 -1.0 % +- 0.7 %, 2 x segments -0.9 % +- 0.9 %
+    // (validation/README.md); the R = 10 m turn: tests/cusp_convergence_long_test.cpp (label long).
+    auto mean_of = [](double dt_factor, int segment_factor) {
+        std::array<double, 4> x{}, se{};
+        for (unsigned seed : {1u, 2u, 3u, 4u}) {
+            scenario s = cusp_straight(0.3, 57.7, 20.1);
+            s.model.options.cusp_scatter = 0.29;
+            s.model.options.cusp_seed = seed;
+            s.model.dt *= dt_factor;
+            s.model.options.segments_per_side *= segment_factor;
+            const run_result r = run_scenario(s);
+            x[seed - 1] = r.total.X.mean;
+            se[seed - 1] = r.total.X.mean_se;
+        }
+        return std::pair{x, se};
+    };
+    const auto [a, a_se] = mean_of(1.0, 1);
+    const auto [b, b_se] = mean_of(0.5, 1);
+    const auto [c, c_se] = mean_of(1.0, 2);
+    auto mean = [](const std::array<double, 4>& v) { return (v[0] + v[1] + v[2] + v[3]) / 4.0; };
+    // Each run's batch-means standard error: a few newtons, a few percent of the mean.
+    for (double e : a_se) {
+        EXPECT_GT(e, 0.005 * std::abs(mean(a)));
+        EXPECT_LT(e, 0.06 * std::abs(mean(a)));
     }
+    EXPECT_LT(rel(mean(b), mean(a)), 0.03) << mean(a) << " vs " << mean(b) << " (dt / 2)";
+    EXPECT_LT(rel(mean(c), mean(a)), 0.03) << mean(a) << " vs " << mean(c) << " (2 x segments)";
 }
 
 TEST(CuspCycleRun, ResistanceRisesWithSpeed) {

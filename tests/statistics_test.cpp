@@ -53,6 +53,33 @@ TEST(Statistics, ExactQuantilesEqualNthElementBitForBit) {
     }
 }
 
+TEST(Statistics, StandardErrorOfTheMeanByBatchMeans) {
+    // n = 40, 20 batches of 2: +1 for the first half, -1 for the second. Batch means: ten +1, ten
+    // -1; their mean 0, their variance 20 / 19; the standard error sqrt(20 / 19) / sqrt(20) =
+    // 1 / sqrt(19).
+    std::vector<double> v(40, 1.0);
+    std::fill(v.begin() + 20, v.end(), -1.0);
+    ASSERT_EQ(ihi::load_stats_batches, 20);
+    EXPECT_NEAR(ihi::window_statistics(1, v.size(), 1.0, rows_of(v)).stats[0].mean_se, 1.0 / std::sqrt(19.0), 1e-15);
+    // A constant: 0. Fewer than 2 x 20 samples: NaN (no estimate).
+    const std::vector<double> c(100, 3.5);
+    EXPECT_EQ(ihi::window_statistics(1, c.size(), 1.0, rows_of(c)).stats[0].mean_se, 0.0);
+    const std::vector<double> s(39, 1.0);
+    EXPECT_TRUE(std::isnan(ihi::window_statistics(1, s.size(), 1.0, rows_of(s)).stats[0].mean_se));
+    // Uncorrelated noise, uniform on [-1, 1) (variance 1/3), n = 20000: sigma / sqrt(n) = 0.00408.
+    // The batch estimate has 19 degrees of freedom (relative scatter 1 / sqrt(38) = 16 %): within
+    // 50 %. Correlated noise (each value held for 50 samples): sqrt(50) x larger, as the batch
+    // means see and the naive sigma / sqrt(n) does not.
+    lcg g{7};
+    std::vector<double> w(20000), held(20000);
+    for (double& x : w) x = g.next();
+    for (std::size_t i = 0; i < held.size(); ++i) held[i] = i % 50 == 0 ? g.next() : held[i - 1];
+    const double naive = std::sqrt(1.0 / 3.0 / 20000.0);
+    EXPECT_NEAR(ihi::window_statistics(1, w.size(), 1.0, rows_of(w)).stats[0].mean_se / naive, 1.0, 0.5);
+    EXPECT_NEAR(ihi::window_statistics(1, held.size(), 1.0, rows_of(held)).stats[0].mean_se / (naive * std::sqrt(50.0)),
+                1.0, 0.5);
+}
+
 TEST(Statistics, MeanStdP95OfAKnownSeries) {
     // 1, 2, ..., 10: mean 5.5; population variance (n^2 - 1) / 12 = 99 / 12 = 8.25; nearest-rank
     // p95: rank ceil(0.95 * 10) = 10, the largest value, 10; min 1, max 10.

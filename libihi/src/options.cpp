@@ -122,6 +122,10 @@ std::vector<option_info> build_table() {
         number("cusp_zone_length", "cusp_cycle", &mo::cusp_zone_length, 0.1, 10.0, "breaking lengths",
                "contact zones (connected waterline in intact ice) are cut into contacts of at most this many breaking "
                "lengths; each fails on its own [G]"));
+    t.push_back(number("cusp_area_spacing", "cusp_cycle", &mo::cusp_area_spacing, 0.0, 1.0, "C_l l_c",
+                       "a contact's crushing area: composite Simpson of slant(d) on parts of at most this length of each "
+                       "contact piece; 0 = one Simpson rule of the mean penetration per piece (4/3 of a tent's area: the "
+                       "means then move 3–5 % per doubling of the segments) [D]"));
     t.push_back(integer("cusp_arc_vertices", "cusp_cycle", &mo::cusp_arc_vertices, 8, 64,
                         "vertices of the full circle that outlines a cusp (its arc is the part in intact ice)"));
     t.push_back(

@@ -30,13 +30,36 @@ series_statistics window_statistics(std::size_t channels, std::size_t n, double 
     for (std::size_t c = 0; c < channels; ++c) out.stats[c].mean = sum[c] / static_cast<double>(n);
     const std::size_t seg = welch_segment_length(n);
     if (seg > 0) out.psd = std::make_unique<welch_psd>(channels, seg, fs);
+    // Batch sums for the standard error of the mean (sample i in batch floor(i B / n)).
+    const std::size_t B = load_stats_batches;
+    const bool batched = n >= 2 * B;
+    std::vector<double> bsum(batched ? channels * B : 0, 0.0);
+    std::vector<std::size_t> bcount(batched ? B : 0, 0);
+    std::size_t i = 0;
     first_n([&](const double* row) {
         for (std::size_t c = 0; c < channels; ++c) {
             const double d = row[c] - out.stats[c].mean;
             ss[c] += d * d;
         }
+        if (batched) {
+            const std::size_t b = i * B / n;
+            ++bcount[b];
+            for (std::size_t c = 0; c < channels; ++c) bsum[b * channels + c] += row[c];
+        }
+        ++i;
         if (out.psd) out.psd->push(row);
     });
+    if (batched)
+        for (std::size_t c = 0; c < channels; ++c) {
+            double m = 0.0, v = 0.0;
+            for (std::size_t b = 0; b < B; ++b) m += bsum[b * channels + c] / static_cast<double>(bcount[b]);
+            m /= static_cast<double>(B);
+            for (std::size_t b = 0; b < B; ++b) {
+                const double d = bsum[b * channels + c] / static_cast<double>(bcount[b]) - m;
+                v += d * d;
+            }
+            out.stats[c].mean_se = std::sqrt(v / static_cast<double>(B - 1) / static_cast<double>(B));
+        }
     const std::vector<double> p95 = exact_quantiles(channels, n, 0.95, first_n);
     for (std::size_t c = 0; c < channels; ++c) {
         load_stats& s = out.stats[c];

@@ -665,13 +665,16 @@ struct simulation::impl {
         return static_cast<double>(ice) / n;
     }
 
-    // The penetration into today's ice of the hull point now at body point `at`, one step ago
-    // (its earth position less its earth velocity x dt); 0 in the channel.
-    double depth_before(const vec2& at) const {
+    // The penetration into today's ice of the hull point now at body point `at`, now or one step
+    // ago (its position in the ice frame less its velocity relative to the ice x dt); 0 in the
+    // channel.
+    double depth_at(const vec2& at, bool before) const {
         const vec::rotation rot(geo.psi);
-        const vec2 p = rot.place(geo.x, geo.y, at);
-        const vec2 v = rot.to_earth(vec::point_velocity(rel, at));
-        const vec2 q{p.x - v.x * m->dt(), p.y - v.y * m->dt()};
+        vec2 q = rot.place(geo.x, geo.y, at);
+        if (before) {
+            const vec2 v = rot.to_earth(vec::point_velocity(rel, at));
+            q = {q.x - v.x * m->dt(), q.y - v.y * m->dt()};
+        }
         if (edges.contains(q)) return 0.0;
         return edges.distance(q, std::max(m->mean_segment_length(), cusp_depth_cap()));
     }
@@ -683,11 +686,11 @@ struct simulation::impl {
             ctx.breaking = forces::breaking(ctx.contacts, modules);
             return;
         }
-        ctx.cusps = forces::cusp_contacts(ctx.contacts, m->segments(), modules, m->segments().size());
+        ctx.cusps = forces::cusp_contacts(ctx.contacts, m->segments(), modules);
         ctx.failed.clear();
         ctx.breaking = forces::breaking_cusp(
-            ctx.contacts, ctx.cusps, modules, [this](const vec2& at, double R) { return ice_share(at, R); }, ctx.failed, &m->segments(),
-            [this](const vec2& at) { return depth_before(at); });
+            ctx.contacts, ctx.cusps, modules, [this](const vec2& at, double R) { return ice_share(at, R); }, ctx.failed,
+            &m->segments(), [this](const vec2& at, bool before) { return depth_at(at, before); });
     }
     void clearing() {
         if (cusp_cycle()) {

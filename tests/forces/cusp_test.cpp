@@ -94,27 +94,78 @@ TEST(CuspCycle, CrushingAreaOfAWedgeTipIsThesisEquation3_33) {
     // angle psi, through the whole thickness (delta > h cot psi), is thesis eq 3-33:
     //   A_c = h / sin psi [W - h cot psi tan(theta/2)]
     // (integrate slant(d) = d / cos psi for d < h cot psi, h / sin psi beyond, over the width).
+    // The contact's normal force is sigma_c A_c (dt = 0: no ramp within the step; strengths far
+    // above it, so that nothing fails).
     const ice_constants ice = model_ice();
-    const model_options o = cusp_options();
+    model_options o = cusp_options();
+    o.cusp_coefficient = 100.0;
+    o.breaking_length_coeff = 10.0;  // shear strength and crush-through depth out of reach
+    o.cusp_angle_rule = cusp_angle_rule_kind::fixed;
+    o.cusp_angle = units::pi;
     module_context ctx;
     ctx.ice = ice;
     ctx.options = &o;
+    ctx.dt = 0.0;
     const double psi = units::deg_to_rad(60.0), theta = units::deg_to_rad(120.0), delta = 0.05;
-    const double th = std::tan(0.5 * theta), W = 2.0 * delta * th, L = 0.2;
+    const double th = std::tan(0.5 * theta), W = 2.0 * delta * th;
     ASSERT_GT(delta, ice.h / std::tan(psi));
     const double A = ice.h / std::sin(psi) * (W - ice.h / std::tan(psi) * th);
-    auto d = [&](double s) { return std::max(0.0, delta - std::abs(s - 0.5 * L) / th); };
-    hull_segment sg{};
-    sg.normal = {1.0, 0.0};
-    const std::vector<hull_segment> segs{sg};
-    for (int n : {50, 200, 800}) {
-        contact_set cs = straight_contact(n, L, psi, d);
-        // Drop the pieces beyond the crushed width (the clipper returns only pieces in the ice).
-        const auto contacts = cusp_contacts(cs, segs, ctx, 1);
-        double area = 0.0;
-        for (const auto& c : contacts) area += c.area;
-        const double tol = n == 50 ? 0.02 : 0.003;  // Simpson per piece; the kink at d = h cot psi converges as 1/n
-        EXPECT_NEAR(area / A, 1.0, tol) << n << " pieces";
+    auto force = [&](const contact_set& cs, const std::vector<hull_segment>& segs, bool geometry) {
+        std::vector<cusp_failure> failed;
+        const auto contacts = cusp_contacts(cs, segs, ctx);
+        // The depth of body point q: the wedge along y (the segment runs from y = -L/2 to L/2).
+        const double L = segs[0].p2.y - segs[0].p1.y;
+        auto depth = [&](const vec2& q, bool) { return std::max(0.0, delta - std::abs(q.y) / th); };
+        const force_module_result r = geometry ? breaking_cusp(cs, contacts, ctx, {}, failed, &segs, depth)
+                                               : breaking_cusp(cs, contacts, ctx, {}, failed);
+        EXPECT_TRUE(failed.empty()) << L;
+        return r.segments[0].normal_force;
+    };
+    // (a) Many pieces (the segment cut finely), one Simpson rule each: the kink at d = h cot psi
+    // converges as 1/n.
+    {
+        const double L = 0.2;
+        hull_segment sg{};
+        sg.normal = {1.0, 0.0};
+        sg.p1 = {0.0, -0.5 * L};
+        sg.p2 = {0.0, 0.5 * L};
+        auto d = [&](double s) { return std::max(0.0, delta - std::abs(s - 0.5 * L) / th); };
+        for (int n : {50, 200, 800}) {
+            const contact_set cs = straight_contact(n, L, psi, d);
+            const double tol = n == 50 ? 0.02 : 0.003;
+            EXPECT_NEAR(force(cs, {sg}, false) / (ice.sigma_c * A), 1.0, tol) << n << " pieces";
+        }
+    }
+    // (b) One piece exactly across the crushed width (as the clipper returns it: the segment in
+    // the ice between its two crossings, d = 0 at both ends, delta in the middle). Simpson's rule
+    // on the piece's mean penetration (cusp_area_spacing = 0) gives W slant(2 delta / 3) =
+    // W h / sin psi (2 delta / 3 = 33 mm exceeds h cot psi = 23 mm): 1.30 x eq 3-33. Composite
+    // Simpson of slant(d) in parts of spacing x C_l l_c: one part gives W/6 x 4 slant(delta) =
+    // (2/3) W h / sin psi (0.867 x eq 3-33); slant(d) is linear between its two kinks at
+    // d = h cot psi, where Simpson's rule is exact, so the error comes from the parts across the
+    // kinks only and vanishes with the spacing.
+    {
+        hull_segment sg{};
+        sg.normal = {1.0, 0.0};
+        sg.p1 = {0.0, -0.5 * W};
+        sg.p2 = {0.0, 0.5 * W};
+        contact_set cs =
+            straight_contact(1, W, psi, [&](double s) { return std::max(0.0, delta - std::abs(s - 0.5 * W) / th); });
+        cs.pieces[0].d0 = cs.pieces[0].d1 = 0.0;
+        const double simpson = W * ice.h / std::sin(psi);
+        ASSERT_GT(2.0 * delta / 3.0, ice.h / std::tan(psi));
+        o.cusp_area_spacing = 0.0;
+        EXPECT_NEAR(force(cs, {sg}, true) / (ice.sigma_c * simpson), 1.0, 1e-12);
+        const double R0 = o.breaking_length_coeff * ice.lc;
+        auto with_parts = [&](int parts) {
+            o.cusp_area_spacing = W / parts / R0 * (1.0 + 1e-9);  // exactly `parts` parts
+            return force(cs, {sg}, true) / ice.sigma_c;
+        };
+        EXPECT_NEAR(with_parts(1) / (2.0 / 3.0 * simpson), 1.0, 1e-12);
+        // Measured: 0.69 %, 0.019 %, 0.0034 % from eq 3-33.
+        EXPECT_NEAR(with_parts(4) / A, 1.0, 0.01);
+        EXPECT_NEAR(with_parts(16) / A, 1.0, 1e-3);
+        EXPECT_NEAR(with_parts(64) / A, 1.0, 1e-4);
     }
 }
 
@@ -149,7 +200,7 @@ TEST(CuspCycle, ContactsJoinAcrossSegmentsAndTheStemAndSplitAtZoneLength) {
     add(1, 0.0, 0.4);
     add(2, 0.2, 0.6);
     add(3, 0.5, 1.0);
-    auto contacts = cusp_contacts(cs, segs, ctx, 4);
+    auto contacts = cusp_contacts(cs, segs, ctx);
     ASSERT_EQ(contacts.size(), 2u);
     double lengths = 0.0;
     for (const auto& c : contacts) lengths += c.length;
@@ -162,7 +213,7 @@ TEST(CuspCycle, ContactsJoinAcrossSegmentsAndTheStemAndSplitAtZoneLength) {
     contact_set longer = straight_contact(100, 5.0 * R, 1.0, [](double) { return 0.001; });
     hull_segment sg{};
     sg.normal = {1.0, 0.0};
-    EXPECT_EQ(cusp_contacts(longer, {sg}, ctx, 1).size(), static_cast<std::size_t>(std::ceil(5.0 / 1.6)));
+    EXPECT_EQ(cusp_contacts(longer, {sg}, ctx).size(), static_cast<std::size_t>(std::ceil(5.0 / 1.6)));
 }
 
 TEST(CuspCycle, ALoadingContactCarriesTheTrapezoidOfItsRampAndFailsAtItsStrength) {
@@ -181,7 +232,7 @@ TEST(CuspCycle, ALoadingContactCarriesTheTrapezoidOfItsRampAndFailsAtItsStrength
     sg.normal = {1.0, 0.0};
     auto run = [&](double d, std::vector<cusp_failure>& failed) {
         contact_set cs = straight_contact(4, L, psi, [d](double) { return d; });
-        const auto contacts = cusp_contacts(cs, {sg}, ctx, 1);
+        const auto contacts = cusp_contacts(cs, {sg}, ctx);
         return breaking_cusp(cs, contacts, ctx, {}, failed);
     };
     std::vector<cusp_failure> failed;
@@ -271,7 +322,7 @@ TEST(CuspCycle, ASlidingContactBreaksAtOnceWithoutLoad) {
     auto run = [&](double vn, std::vector<cusp_failure>& failed) {
         contact_set cs = straight_contact(4, 0.1, units::deg_to_rad(80.0), [](double) { return 0.002; });
         for (auto& p : cs.pieces) p.k0 = p.k1 = p.km = {units::deg_to_rad(80.0), vn, 0.3}, p.vn_mean = vn;
-        const auto contacts = cusp_contacts(cs, {sg}, ctx, 1);
+        const auto contacts = cusp_contacts(cs, {sg}, ctx);
         return breaking_cusp(cs, contacts, ctx, {}, failed);
     };
     std::vector<cusp_failure> failed;

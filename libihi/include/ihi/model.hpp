@@ -124,6 +124,9 @@ struct model_options {
     /// Contact zones (connected waterline stretches in intact ice) are cut into contacts of at
     /// most this many breaking lengths R; each fails on its own [-].
     double cusp_zone_length = 1.6;
+    /// Quadrature of a contact's crushing area: composite Simpson on parts of at most this many
+    /// breaking lengths at rest (C_l l_c) of each contact piece; 0 = Simpson on the whole piece [-].
+    double cusp_area_spacing = 0.125;
     /// Vertices of the full circle that outlines a cusp (its arc is the part in intact ice) [-].
     int cusp_arc_vertices = 16;
     /// Coefficient of variation of the breaking length R per cusp (0 = none): R x (1 + cov z),

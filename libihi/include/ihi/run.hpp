@@ -14,18 +14,26 @@
 
 namespace ihi {
 
-/// Statistics of one load channel over the steady window: mean, (population) standard deviation,
-/// the exact nearest-rank 95th percentile, the extremes, and the frequency of the largest density
-/// of its Welch spectrum above zero (NaN when the load does not fluctuate: std <= 1e-9 of its
-/// magnitude, or the window is too short for a spectrum).
+/// Statistics of one load channel over the steady window: mean, its standard error (batch
+/// means), (population) standard deviation, the exact nearest-rank 95th percentile, the extremes,
+/// and the frequency of the largest density of its Welch spectrum above zero (NaN when the load
+/// does not fluctuate: std <= 1e-9 of its magnitude, or the window is too short for a spectrum).
 struct load_stats {
     double mean = 0.0;
+    /// Standard error of the mean by batch means: the window cut into load_stats_batches
+    /// consecutive batches (sample i in batch floor(i B / n)), the standard deviation of their
+    /// means (n - 1 in the denominator: B - 1) / sqrt(B). Sound when a batch is much longer than
+    /// the load's correlation time. NaN for windows of fewer than 2 B samples.
+    double mean_se = std::numeric_limits<double>::quiet_NaN();
     double std = 0.0;
     double p95 = 0.0;
     double min = 0.0;
     double max = 0.0;
     double dominant_frequency = std::numeric_limits<double>::quiet_NaN();  ///< [Hz]
 };
+
+/// Batches of the standard error of the mean (load_stats::mean_se).
+inline constexpr int load_stats_batches = 20;
 
 /// Statistics of the three loads of one module.
 struct force_stats {

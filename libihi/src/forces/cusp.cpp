@@ -20,7 +20,8 @@ constexpr double min_life_speed = 1e-3;
 }  // namespace
 
 std::vector<cusp_contact> cusp_contacts(const contact_set& cs, const std::vector<hull_segment>& segs,
-                                        const module_context& ctx, std::size_t n_segments) {
+                                        const module_context& ctx) {
+    const std::size_t n_segments = segs.size();
     // 1. Zones: runs of pieces joined end to start (pieces are in waterline order).
     struct ref {
         std::size_t piece, segment;
@@ -81,8 +82,6 @@ std::vector<cusp_contact> cusp_contacts(const contact_set& cs, const std::vector
             c.k.psi += pc.length * pc.km.psi;
             c.k.vn += pc.length * pc.vn_mean;
             c.k.vtau += pc.length * pc.km.vtau;
-            const double pen = (pc.d0 + 4.0 * pc.dm + pc.d1) / 6.0;
-            c.area += pc.length * slant_height(pen, pc.km.psi, ctx.ice.h);
             c.max_depth = std::max({c.max_depth, pc.d0, pc.dm, pc.d1});
         }
         out.erase(std::remove_if(out.begin() + static_cast<std::ptrdiff_t>(base), out.end(),
@@ -130,7 +129,7 @@ force_module_result breaking_cusp(const contact_set& cs, const std::vector<cusp_
                                   const module_context& ctx,
                                   const std::function<double(const vec2&, double)>& ice_share,
                                   std::vector<cusp_failure>& failed, const std::vector<hull_segment>* segs,
-                                  const std::function<double(const vec2&)>& depth_before) {
+                                  const std::function<double(const vec2&, bool)>& depth) {
     const model_options& o = *ctx.options;
     force_module_result r;
     r.segments.resize(cs.segments.size());
@@ -146,25 +145,49 @@ force_module_result breaking_cusp(const contact_set& cs, const std::vector<cusp_
     // The crushing area of a piece now, and one step ago (each penetration less its normal speed
     // x dt): the step's load is the trapezoidal mean over the step, so that the impulse of a
     // loading cycle does not depend on dt to first order (docs/model.md §3.10).
-    // With the geometry (depth_before and the segments), the penetrations one step ago are those of
+    // With the geometry (`depth` and the segments), the penetrations one step ago are those of
     // the same hull points at their positions one step ago, into today's ice (the ramp since the
     // last cusp there); otherwise each penetration less v_n dt.
+    // The area is Simpson's rule on the piece's mean penetration, or, with cusp_area_spacing > 0
+    // and the geometry, composite Simpson of slant(d) on m = ceil(length / (spacing x C_l l_c))
+    // equal parts of it (a piece between two crossings of a cusp's edge is a tent, d = 0 at its
+    // ends, on which one Simpson rule is 4/3 of the exact area).
+    const double spacing = o.cusp_area_spacing * o.breaking_length_coeff * ctx.ice.lc;
     auto areas = [&](std::size_t p, double& now, double& before) {
         const contact_piece& pc = cs.pieces[p];
-        now = pc.length * slant_height((pc.d0 + 4.0 * pc.dm + pc.d1) / 6.0, pc.km.psi, h);
-        double e0, em, e1;
-        if (depth_before && segs) {
+        if (!(depth && segs)) {
+            now = pc.length * slant_height((pc.d0 + 4.0 * pc.dm + pc.d1) / 6.0, pc.km.psi, h);
+            const double e0 = std::max(0.0, pc.d0 - std::max(0.0, pc.k0.vn) * ctx.dt);
+            const double em = std::max(0.0, pc.dm - std::max(0.0, pc.km.vn) * ctx.dt);
+            const double e1 = std::max(0.0, pc.d1 - std::max(0.0, pc.k1.vn) * ctx.dt);
+            before = pc.length * slant_height((e0 + 4.0 * em + e1) / 6.0, pc.km.psi, h);
+            return;
+        }
+        if (spacing <= 0.0) {  // Simpson's rule on the mean penetration, as without the geometry
+            now = pc.length * slant_height((pc.d0 + 4.0 * pc.dm + pc.d1) / 6.0, pc.km.psi, h);
             const hull_segment& sg = (*segs)[cs.segments[seg_of[p]].segment];
             auto at = [&](double t) { return vec2{sg.p1.x + t * (sg.p2.x - sg.p1.x), sg.p1.y + t * (sg.p2.y - sg.p1.y)}; };
-            e0 = std::min(pc.d0, depth_before(at(pc.t0)));
-            em = std::min(pc.dm, depth_before(pc.at));
-            e1 = std::min(pc.d1, depth_before(at(pc.t1)));
-        } else {
-            e0 = std::max(0.0, pc.d0 - std::max(0.0, pc.k0.vn) * ctx.dt);
-            em = std::max(0.0, pc.dm - std::max(0.0, pc.km.vn) * ctx.dt);
-            e1 = std::max(0.0, pc.d1 - std::max(0.0, pc.k1.vn) * ctx.dt);
+            const double e0 = std::min(pc.d0, depth(at(pc.t0), true)), em = std::min(pc.dm, depth(pc.at, true));
+            const double e1 = std::min(pc.d1, depth(at(pc.t1), true));
+            before = pc.length * slant_height((e0 + 4.0 * em + e1) / 6.0, pc.km.psi, h);
+            return;
         }
-        before = pc.length * slant_height((e0 + 4.0 * em + e1) / 6.0, pc.km.psi, h);
+        const hull_segment& sg = (*segs)[cs.segments[seg_of[p]].segment];
+        auto at = [&](double t) { return vec2{sg.p1.x + t * (sg.p2.x - sg.p1.x), sg.p1.y + t * (sg.p2.y - sg.p1.y)}; };
+        const std::size_t m = static_cast<std::size_t>(std::max(1.0, std::ceil(pc.length / spacing)));
+        now = before = 0.0;
+        for (std::size_t j = 0; j <= 2 * m; ++j) {
+            const double t = pc.t0 + (pc.t1 - pc.t0) * static_cast<double>(j) / static_cast<double>(2 * m);
+            const vec2 q = j == m ? pc.at : at(t);
+            const double dn = j == 0 ? pc.d0 : j == 2 * m ? pc.d1 : j == m ? pc.dm : depth(q, false);
+            const double db = std::min(dn, depth(q, true));
+            const double w = j == 0 || j == 2 * m ? 1.0 : j % 2 == 1 ? 4.0 : 2.0;
+            now += w * slant_height(dn, pc.km.psi, h);
+            before += w * slant_height(db, pc.km.psi, h);
+        }
+        const double k = pc.length / static_cast<double>(6 * m);
+        now *= k;
+        before *= k;
     };
     for (std::size_t n = 0; n < contacts.size(); ++n) {
         const cusp_contact& c = contacts[n];
@@ -185,22 +208,24 @@ force_module_result breaking_cusp(const contact_set& cs, const std::vector<cusp_
         // load is reached within the step, the ramp's mean up to the failure (linear in time).
         double f_step = 0.5 * (f_before + f_now);
         failure_mode mode = failure_mode::crushing;  // loading: the edge crushes
-        if (f_now >= st.fn) {
+        // Failure: at the strength within the step; crushed deeper than R (the cusp goes, mode
+        // crushing); or sliding along the edge: what lies behind a sliding contact's leading edge
+        // is crushed debris, not intact ice, so the cusp goes at once, without load.
+        const bool fails = f_now >= st.fn;
+        const bool through = !fails && c.max_depth >= R;
+        const bool sliding = !fails && !through && o.cusp_sliding_angle > 0.0 &&
+                             c.k.vn < std::sin(o.cusp_sliding_angle) * std::hypot(c.k.vn, c.k.vtau);
+        if (fails) {
             const double alpha = f_now > f_before ? std::clamp((st.fn - f_before) / (f_now - f_before), 0.0, 1.0) : 1.0;
             f_step = alpha * 0.5 * (std::min(f_before, st.fn) + st.fn);
-            failed.push_back({n, st, st.fn});
             mode = st.mode;
-        } else if (c.max_depth >= R) {
-            cusp_strength through = st;
-            through.mode = failure_mode::crushing;  // crushed through: the cusp goes
-            failed.push_back({n, through, f_now});
-        } else if (o.cusp_sliding_angle > 0.0 && c.k.vn < std::sin(o.cusp_sliding_angle) * std::hypot(c.k.vn, c.k.vtau)) {
-            // Sliding along the edge: what lies behind a sliding contact's leading edge is
-            // crushed debris, not intact ice: the cusp goes at once, without load.
-            cusp_strength through = st;
-            through.mode = failure_mode::crushing;
-            failed.push_back({n, through, 0.0});
+        } else if (sliding) {
             f_step = 0.0;
+        }
+        if (fails || through || sliding) {
+            cusp_failure f{n, st, fails ? st.fn : through ? f_now : 0.0};
+            if (!fails) f.strength.mode = failure_mode::crushing;
+            failed.push_back(f);
         }
         if (!o.breaking || a_now <= 0.0) continue;
         for (std::size_t p : c.pieces) {

@@ -20,16 +20,15 @@ struct cusp_contact {
     vec2 at;                          ///< length-weighted middle, body axes [m]
     vec2 normal;                      ///< length-weighted outward normal (unit), body axes
     point_kinematics k{};             ///< length-weighted psi, v_n, v_tau
-    double area = 0.0;                ///< crushing area on the hull face [m^2]
     double max_depth = 0.0;           ///< deepest penetration [m]
 };
 
 /// The contacts of a contact set: pieces joined across segment ends (and across the stem, where
 /// the last segment meets the first), each zone cut into ceil(length / (zone_length x R)) equal
 /// parts by the pieces' middles; R is the breaking length at the zone's mean normal speed.
-/// `piece_segment[p]`: the waterline segment of piece p.
+/// `segs`: the waterline segments (contact_set::segments index them).
 std::vector<cusp_contact> cusp_contacts(const contact_set& cs, const std::vector<hull_segment>& segs,
-                                        const module_context& ctx, std::size_t n_segments);
+                                        const module_context& ctx);
 
 /// The failure load of a contact, as a normal force on the hull face [N], and its mode.
 struct cusp_strength {
@@ -57,14 +56,15 @@ struct cusp_failure {
 /// load fails (its force capped at that load), as does one crushed deeper than R (mode crushing).
 /// `ice_share(at_body, R)`: the fraction of the circle of radius R around a body point that is
 /// intact ice (for cusp_angle_from = local_edge). Failures are appended to `failed`.
-/// `depth_before(at_body)` (optional): the penetration, into today's ice, of the hull point now at
-/// body point `at_body` one step ago; without it, each penetration less v_n dt.
+/// `depth(at_body, before)` (optional, with `segs`): the penetration into today's ice of the hull
+/// point now at body point `at_body`, now (before = false) or at its position one step ago
+/// (before = true); without it, each penetration one step ago is taken as today's less v_n dt,
+/// and the crushing area is Simpson's rule on each piece whatever cusp_area_spacing.
 force_module_result breaking_cusp(const contact_set& cs, const std::vector<cusp_contact>& contacts,
                                   const module_context& ctx,
                                   const std::function<double(const vec2&, double)>& ice_share,
-                                  std::vector<cusp_failure>& failed,
-                                  const std::vector<hull_segment>* segs = nullptr,
-                                  const std::function<double(const vec2&)>& depth_before = {});
+                                  std::vector<cusp_failure>& failed, const std::vector<hull_segment>* segs = nullptr,
+                                  const std::function<double(const vec2&, bool)>& depth = {});
 
 /// A broken piece loading the hull: born at a failed contact, at a fixed body point.
 struct broken_piece {

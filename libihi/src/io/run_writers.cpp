@@ -459,8 +459,13 @@ void write_channel_svg(const fs::path& file, run_state& st, const model& m) {
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json stats_json(const load_stats& s) {
-    return {{"mean", s.mean}, {"std", s.std}, {"p95", s.p95},
-            {"min", s.min},   {"max", s.max}, {"dominant_frequency_Hz", finite_or_null(s.dominant_frequency)}};
+    return {{"mean", s.mean},
+            {"mean_se", finite_or_null(s.mean_se)},
+            {"std", s.std},
+            {"p95", s.p95},
+            {"min", s.min},
+            {"max", s.max},
+            {"dominant_frequency_Hz", finite_or_null(s.dominant_frequency)}};
 }
 
 nlohmann::json events_json(const event_stats& e) {
@@ -539,6 +544,10 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                        {"note", "means over the steady window; drift = atan2(-v, u)"}};
     j["window"] = {{"steady_from_s", r.steady_from}, {"to_s", r.steady_to}, {"reason", s.output.steady_reason}};
     if (!r.window_note.empty()) j["window"]["ended_early"] = r.window_note;
+    j["window"]["mean_se_method"] = fmt::format(
+        "mean_se: standard error of each mean by batch means (the window cut into {} consecutive batches, the "
+        "standard deviation of their means / sqrt({})); null for windows of fewer than {} samples",
+        load_stats_batches, load_stats_batches, 2 * load_stats_batches);
     j["loads"] = {{"breaking", force_json(r.breaking)},
                   {"clearing", force_json(r.clearing)},
                   {"buoyancy", force_json(r.buoyancy)},
