@@ -125,12 +125,42 @@ std::vector<sweep_point> bench_segment_sweep(const ihi::model_def& base, long st
     return out;
 }
 
+// The model options of `ihi bench --set options.KEY=VALUE ...`: the keys read as an [options]
+// table, one line per --set (an error names the line, i.e. the n-th --set, and the key).
+ihi::model_options bench_options(const std::vector<std::pair<std::string, std::string>>& sets) {
+    std::string text;
+    for (const auto& [key, value] : sets) {
+        const std::string prefix = "options.";
+        if (key.rfind(prefix, 0) != 0 || key.size() == prefix.size() ||
+            key.find('.', prefix.size()) != std::string::npos)
+            throw ihi::error(
+                ihi::errc::invalid_input,
+                fmt::format("ihi bench --set {}={}: only model options can be set (options.KEY; the bench fixes "
+                            "the hull, the ice, dt and the paths)",
+                            key, value));
+        text += key.substr(prefix.size()) + " = " + value + "\n";
+    }
+    return ihi::read_options_text(text, "ihi bench --set");
+}
+
 }  // namespace
 
-int run_bench(const std::string& hull_path, bool quick, const std::string& json_path, bench_part part) {
+int run_bench(const std::string& hull_path, bool quick, const std::string& json_path, bench_part part,
+              const std::vector<std::pair<std::string, std::string>>& sets) {
     ihi::model_def def;
     def.hull = ihi::load_hull(hull_path);
     def.dt = 0.01;
+    def.options = bench_options(sets);
+    std::string sets_text, sets_json;
+    for (const auto& [key, value] : sets) {
+        sets_text += fmt::format(" --set {}={}", key, value);
+        std::string v;
+        for (char ch : value) {
+            if (ch == '"' || ch == '\\') v += '\\';
+            v += ch;
+        }
+        sets_json += fmt::format("{}\"{}\": \"{}\"", sets_json.empty() ? "" : ", ", key, v);
+    }
     const bool do_paths = part != bench_part::sweep, do_sweep = part != bench_part::paths;
     const long steps = quick ? 10000 : 100000;
     // The sweep runs the first part of the turn (the hull breaking ice all round it): 50 s of
@@ -138,8 +168,9 @@ int run_bench(const std::string& hull_path, bool quick, const std::string& json_
     const long sweep_steps = quick ? 1000 : 5000;
     std::vector<path_result> results;
     if (do_paths) {
-        fmt::print("ihi bench: Terry Fox model ({}), {} segments per side, dt = {} s, {} steps per path, one thread\n",
-                   hull_path, def.options.segments_per_side, def.dt, steps);
+        fmt::print(
+            "ihi bench: Terry Fox model ({}), {} segments per side, dt = {} s, {} steps per path, one thread{}\n",
+            hull_path, def.options.segments_per_side, def.dt, steps, sets_text);
         results.push_back(bench_path("straight 0.3 m/s", def, prescribed(ihi::make_straight(0.3)), steps));
         results.push_back(
             bench_path("R = 10 m, 0.3 m/s", def,
@@ -177,8 +208,8 @@ int run_bench(const std::string& hull_path, bool quick, const std::string& json_
     }
     std::vector<sweep_point> sweep;
     if (do_sweep) {
-        fmt::print("segment sweep: R = 10 m, 0.3 m/s, dt = {} s, the first {} steps of the turn, one thread\n", def.dt,
-                   sweep_steps);
+        fmt::print("segment sweep: R = 10 m, 0.3 m/s, dt = {} s, the first {} steps of the turn, one thread{}\n",
+                   def.dt, sweep_steps, sets_text);
         sweep = bench_segment_sweep(def, sweep_steps);
         fmt::print("{:>9} {:>11} {:>11} {:>10} {:>10} {:>10} {:>14} {:>12} {:>9}\n", "segments", "segment mm",
                    "update mm", "median us", "p99 us", "mean us", "x median", "update steps", "vertices");
@@ -194,7 +225,7 @@ int run_bench(const std::string& hull_path, bool quick, const std::string& json_
     }
     std::string j = "{\n  \"hull\": \"" + hull_path +
                     "\",\n  \"steps_per_path\": " + std::to_string(do_paths ? steps : 0) +
-                    ",\n  \"dt_s\": 0.01,\n  \"paths\": [\n";
+                    ",\n  \"dt_s\": 0.01,\n  \"sets\": {" + sets_json + "},\n  \"paths\": [\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
         const auto& r = results[i];
         j += fmt::format(

@@ -212,6 +212,10 @@ int main(int argc, char** argv) {
     bench->add_option("--only", bench_only, "paths: the four paths only; sweep: the segment sweep only (default: both)")
         ->check(CLI::IsMember({"paths", "sweep"}));
     bench->add_option("--hull", bench_hull, "hull file (default hulls/terry_fox_model.toml)");
+    std::vector<std::string> bench_sets;
+    bench->add_option("--set", bench_sets,
+                      "KEY=VALUE: set a model option on every path and sweep point first (options.KEY only, TOML "
+                      "value; a bare word is a string), e.g. --set options.breaking_process=cusp_cycle; repeatable");
 
     auto* val = app.add_subcommand("validate", "run the Terry Fox matrix and write the comparison report (report.html, results.json)");
     validate_options vo;
@@ -325,7 +329,8 @@ int main(int argc, char** argv) {
             return run_bench(bench_hull, bench_quick, bench_json,
                              bench_only == "paths"   ? bench_part::paths
                              : bench_only == "sweep" ? bench_part::sweep
-                                                     : bench_part::all);
+                                                     : bench_part::all,
+                             ihi::cli::parse_sets(bench_sets));
         } else if (*check) {
             return run_hull_check(hco);
         } else if (*estimate) {

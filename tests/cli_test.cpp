@@ -782,20 +782,42 @@ TEST(CliFree, ImoCriteriaNotReachedAndNotApplicable) {
     fs::remove_all(dir);
 }
 
+TEST(Cli, BenchSetTakesModelOptionsOnlyAndNamesABadOne) {
+    // Exit 2 with one line naming the --set and the key, before any path runs.
+    const std::string hull = " --hull " + ihi::test::source_path("hulls/terry_fox_model.toml");
+    const result a = run("bench --quick" + hull + " --set ice.thickness=0.05");
+    EXPECT_EQ(a.code, 2) << a.output;
+    EXPECT_EQ(
+        a.output,
+        "ihi: ihi bench --set ice.thickness=0.05: only model options can be set (options.KEY; the bench fixes the "
+        "hull, the ice, dt and the paths)\n");
+    const result b =
+        run("bench --quick" + hull + " --set options.breaking_process=cusp_cycle --set options.cusp_scatter=2");
+    EXPECT_EQ(b.code, 2) << b.output;
+    EXPECT_NE(b.output.find("ihi bench --set:2:"), std::string::npos) << b.output;  // the second --set
+    EXPECT_NE(b.output.find("options.cusp_scatter"), std::string::npos) << b.output;
+    EXPECT_NE(b.output.find("[0, 0.45]"), std::string::npos) << b.output;
+    EXPECT_EQ(b.output.find("median us"), std::string::npos) << b.output;
+}
+
 TEST(Cli, BenchSegmentSweepReportsEveryCountWithItsUpdateDistance) {
     // `ihi bench --only sweep`: the R = 10 m turn at 30 ... 480 segments per side, median and
     // p99 step cost and their ratio per doubling, in the table and the JSON. Costs are reported,
     // never asserted; the structure and the update distances are.
     const fs::path json = fs::temp_directory_path() / "ihi_cli_bench_sweep.json";
     fs::remove(json);
+    // --set reaches the model options (a cusp-cycle option: no effect on the default process) and
+    // is echoed in the header and the JSON.
     const result r = run("bench --quick --only sweep --hull " + ihi::test::source_path("hulls/terry_fox_model.toml") +
-                         " --json " + json.string());
+                         " --json " + json.string() + " --set options.cusp_seed=7");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("segment sweep: R = 10 m, 0.3 m/s"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("one thread --set options.cusp_seed=7"), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("straight 0.3 m/s"), std::string::npos) << "--only sweep runs no path";
     std::ifstream in(json);
     const nlohmann::json j = nlohmann::json::parse(in);
     EXPECT_TRUE(j["paths"].empty());
+    EXPECT_EQ(j["sets"], nlohmann::json({{"options.cusp_seed", "7"}}));
     const auto& pts = j["segment_sweep"]["points"];
     ASSERT_EQ(pts.size(), 5u);
     const double L = ihi::load_hull(ihi::test::source_path("hulls/terry_fox_model.toml")).length;

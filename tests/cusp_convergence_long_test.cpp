@@ -21,6 +21,7 @@
 
 #include "ihi/ihi.hpp"
 #include "support.hpp"
+#include "warning_listener.hpp"
 
 using namespace ihi;
 
@@ -67,6 +68,9 @@ case_means run_case(const std::string& file) {
 }
 
 void check_case(const std::string& file) {
+    // 72 runs with thousands of cusp unions each: a tile's double-precision union may need the
+    // exact redo now and then (counted, and handled: docs/architecture.md §6).
+    test::allow_warning(warning::exact_union_fallback);
     const case_means c = run_case(file);
     const char* load[3] = {"X", "Y", "N"};
     for (int q = 0; q < 3; ++q) {
@@ -92,7 +96,8 @@ void check_case(const std::string& file) {
             EXPECT_LT(std::abs(rel), 0.03) << file << " " << load[q] << " " << variants[v].name << ": " << 100.0 * rel
                                            << " % +- " << 100.0 * se << " %";
         }
-        // The reference mean itself is known to within 2.5 % (measured 0.4 ... 2.4 %).
+        // The reference mean itself is known to within 2.5 % (measured 0.4 ... 2.1 %: N at +10 deg
+        // drift, the moment of a few side contacts, is the noisiest; below 1 % it needs ~100 seeds).
         EXPECT_LT(se0, 0.025 * std::abs(m0)) << file << " " << load[q];
     }
 }
