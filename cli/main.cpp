@@ -335,7 +335,8 @@ int main(int argc, char** argv) {
                 fmt::print("{}", ihi::options_toml(ihi::model_options{}));
             else
                 for (const ihi::option_info& d : ihi::model_option_table())
-                    fmt::print("{:<28} {:<15} {}\n", d.file_key(), d.module, d.allowed());
+                    fmt::print("{:<28} {:<15} default {:<24} allowed {}\n  {}\n", d.file_key(), d.module,
+                               ihi::option_default_text(d), d.allowed(), d.doc);
             return 0;
         } else if (*swc.cmd) {
             return run_sweep_command(swc);

@@ -185,6 +185,9 @@ TEST(IceDrift, BadDriftTablesNameTheFileAndLine) {
               std::string::npos);
     EXPECT_NE(message_of([&] { load_scenario(base, {{"ice_field.drift_velocity_mps", "[1.0]"}}); }).find("expected [vx, vy]"),
               std::string::npos);
+    EXPECT_NE(message_of([&] { load_scenario(base, {{"ice_field.drift_velocty_mps", "[1.0, 0.0]"}}); })
+                  .find("unknown key (allowed: channel_file, channel_track_m, channel_width_m, drift_table, drift_velocity_mps)"),
+              std::string::npos);
     model_def m = test::straight_scenario().model;
     m.ice_drift = {{0.0, 1.0}, {0.0}, {0.0, 0.0}};
     EXPECT_NE(message_of([&] { make_model(m); }).find("ice_field.drift: 2 times, 1 x"), std::string::npos);

@@ -231,9 +231,23 @@ error_site site_of(const std::string& key, const std::string& problem) {
 
 }  // namespace
 
+namespace {
+// The shortest decimal number of degrees that converts back to exactly `rad` (27, not
+// 27.000000000000004, for 0.15 pi), so that an echoed angle reads back to the same bits.
+double tidy_degrees(double rad) {
+    const double deg = units::rad_to_deg(rad);
+    if (!std::isfinite(deg)) return deg;
+    for (int digits = 1; digits <= 17; ++digits) {
+        const double d = std::stod(fmt::format("{:.{}g}", deg, digits));
+        if (units::deg_to_rad(d) == rad) return d;
+    }
+    return deg;
+}
+}  // namespace
+
 double option_info::file_value(const model_options& o) const {
     const double v = get(o);
-    return kind == option_kind::angle ? units::rad_to_deg(v) : v;
+    return kind == option_kind::angle ? tidy_degrees(v) : v;
 }
 
 std::string option_info::allowed() const {
@@ -243,8 +257,8 @@ std::string option_info::allowed() const {
         for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
         return s;
     }
-    std::string s =
-        fmt::format("{}{}, {}{}", lo_open ? "(" : "[", number_text(lo), number_text(hi), hi_open ? ")" : "]");
+    const auto bound = [&](double v) { return kind == option_kind::integer ? fmt::format("{:.0f}", v) : number_text(v); };
+    std::string s = fmt::format("{}{}, {}{}", lo_open ? "(" : "[", bound(lo), bound(hi), hi_open ? ")" : "]");
     if (!unit.empty()) s += " " + unit;
     return s;
 }
@@ -318,7 +332,10 @@ std::string options_toml(const model_options& o) {
                 break;
             case option_kind::number:
             case option_kind::angle:
-                if (std::isnan(v) && d.nan_is_derived) break;    // derived: leave it to make_model()
+                if (std::isnan(v) && d.nan_is_derived) {  // derived: left to make_model(), said so
+                    s += fmt::format("# {}: derived by the model (see `ihi options`); set a number to fix it\n", d.key);
+                    break;
+                }
                 s += fmt::format("{} = {}\n", d.file_key(), v);  // shortest text that reads back to v
                 break;
         }
@@ -326,8 +343,20 @@ std::string options_toml(const model_options& o) {
     return s;
 }
 
+std::string option_default_text(const option_info& d) {
+    const double v = d.file_value(model_options{});
+    switch (d.kind) {
+        case option_kind::flag: return v != 0.0 ? "true" : "false";
+        case option_kind::choice: return d.choices.at(static_cast<std::size_t>(v));
+        case option_kind::integer: return fmt::format("{:.0f}", v);
+        case option_kind::number:
+        case option_kind::angle: break;
+    }
+    if (std::isnan(v) && d.nan_is_derived) return "derived";
+    return d.unit.empty() ? number_text(v) : number_text(v) + " " + d.unit;
+}
+
 std::string options_markdown() {
-    const model_options def{};
     const std::vector<std::pair<const char*, const char*>> modules{
         {"breaking", "Breaking (docs/model.md §3)"},
         {"cusp_cycle", "The cusp cycle (`breaking_process = \"cusp_cycle\"`; docs/model.md §3.10)"},
@@ -340,24 +369,8 @@ std::string options_markdown() {
         s += fmt::format("\n#### {}\n\n| key | default | allowed | meaning |\n|---|---|---|---|\n", title);
         for (const option_info& d : model_option_table()) {
             if (d.module != module) continue;
-            std::string dflt;
-            const double v = d.file_value(def);
-            switch (d.kind) {
-                case option_kind::flag:
-                    dflt = v != 0.0 ? "`true`" : "`false`";
-                    break;
-                case option_kind::choice:
-                    dflt = "`" + d.choices[static_cast<std::size_t>(v)] + "`";
-                    break;
-                case option_kind::integer:
-                    dflt = fmt::format("{}", static_cast<long long>(v));
-                    break;
-                case option_kind::number:
-                case option_kind::angle:
-                    dflt = std::isnan(v) && d.nan_is_derived ? std::string("derived") : number_text(v);
-                    if (!d.unit.empty() && !(std::isnan(v) && d.nan_is_derived)) dflt += " " + d.unit;
-                    break;
-            }
+            const bool code = d.kind == option_kind::flag || d.kind == option_kind::choice;
+            const std::string dflt = code ? "`" + option_default_text(d) + "`" : option_default_text(d);
             s += fmt::format("| `{}` | {} | {} | {} |\n", d.file_key(), dflt, d.allowed(), d.doc);
         }
     }

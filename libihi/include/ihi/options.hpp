@@ -61,9 +61,14 @@ const option_info* find_option(const std::string& key);
 void check_model_options(const model_options& o);
 
 /// `o` as the text of an [options] TOML table: every option, in file units, so that
-/// read_options_text() of the text gives `o` back (angles to the last bit or two of the
+/// read_options_text() of the text gives `o` back (an angle as the shortest degrees that convert
+/// back to its radians where such a decimal exists, else to the last bit or two of the
 /// degree conversion).
 std::string options_toml(const model_options& o);
+
+/// The default of an option as the README shows it ("true", "local_edge", "1.6 breaking
+/// lengths", "derived").
+std::string option_default_text(const option_info& d);
 
 /// The README's option tables (Markdown, one table per module), generated from the table.
 std::string options_markdown();

@@ -281,6 +281,13 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
     }
     // [ice_field]: the ice's drift (docs/model.md §2.4), constant or a table over time.
     if (auto f = r.optional_table("ice_field")) {
+        // Every key of the table, read once up front (types checked; unknown keys are listed
+        // with these as the allowed ones).
+        f->optional_array("drift_velocity_mps");
+        f->optional_string("drift_table");
+        f->optional_string("channel_file");
+        f->optional_array("channel_track_m");
+        f->optional_number("channel_width_m", {0.0, 1e4, true});
         const toml::node* v = f->raw().get("drift_velocity_mps");
         const bool table = f->raw().get("drift_table") != nullptr;
         if (v && table) f->fail_node(*v, "drift_velocity_mps", "given with drift_table (allowed: one of them)");
