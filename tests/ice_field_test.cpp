@@ -273,4 +273,6 @@ TEST(ExistingChannel, BadChannelFilesAreRefusedWithTheReason) {
     model_def m = test::straight_scenario().model;
     m.initial_channel.existing = {{{0.0, 0.0}, {1.0, 1.0}, {1.0, 0.0}, {0.0, 1.0}}};  // a bow tie
     EXPECT_NE(message_of([&] { make_model(m); }).find("ice_field.channel: polygon 1 of 1"), std::string::npos);
+    m.initial_channel.existing = channel_along_track({{0.0, 0.0}, {5000.0, 0.0}}, 1000.0);  // km for m
+    EXPECT_NE(message_of([&] { make_model(m); }).find("allowed: up to 100000"), std::string::npos);
 }

@@ -186,6 +186,18 @@ std::shared_ptr<const model> make_model(model_def def) {
                                     "points with an area (allowed: >= 3 vertices, no self-crossings)",
                                     i + 1, c.existing.size(), r.size()));
     }
+    // The channel is stored in tiles about one waterline length wide: bound the tiles an existing
+    // channel covers (a typo of km for m would otherwise build millions of tiles).
+    double tiles = 0.0;
+    for (const ring& r : c.existing) {
+        double x0 = r[0].x, x1 = r[0].x, y0 = r[0].y, y1 = r[0].y;
+        for (const vec2& p : r) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+        tiles += ((x1 - x0) / def.hull.length + 1.0) * ((y1 - y0) / def.hull.length + 1.0);
+    }
+    if (tiles > 1e5)
+        throw error(errc::invalid_input,
+                    fmt::format("model: ice_field.channel: the existing channel spans {:.3g} squares of one waterline length "
+                                "({:g} m; allowed: up to 100000)", tiles, def.hull.length));
     validate_ice_drift(def.ice_drift);
     if (!def.ice_drift.empty() && def.open_water)
         throw error(errc::invalid_input, "model: ice_field.drift: an open-water model has no ice to drift");
