@@ -276,3 +276,48 @@ TEST(ExistingChannel, BadChannelFilesAreRefusedWithTheReason) {
     m.initial_channel.existing = channel_along_track({{0.0, 0.0}, {5000.0, 0.0}}, 1000.0);  // km for m
     EXPECT_NE(message_of([&] { make_model(m); }).find("allowed: up to 100000"), std::string::npos);
 }
+
+// An open-water region (a lead across the track, [[ice_field.open_water]]): no ice loads while the
+// waterline is inside it, and beyond its far edge the bow breaks into level ice again, with the
+// straight-ahead resistance one waterline length later (within 2 %).
+TEST(OpenWaterRegion, ALeadAcrossTheTrackHasNoLoadsAndTheIceBeyondItBreaksAsBefore) {
+    const std::string lead = write_temp("ihi_lead.toml", R"(name = "lead"
+[ship]
+hull = ")" + test::source_path("hulls/terry_fox_model.toml") + R"("
+[ice]
+thickness = 0.040
+flexural_strength = 31.5e3
+[ice_field]
+[[ice_field.open_water]]
+polygon_m = [[6.0, -20.0], [10.0, -20.0], [10.0, 20.0], [6.0, 20.0]]
+[manoeuvre]
+type = "straight"
+speed = 0.3
+duration = 60.0
+[simulation]
+dt = 0.01
+[output]
+steady_from = 50.0
+)");
+    const scenario s = load_scenario(lead);
+    ASSERT_EQ(s.model.initial_channel.existing.size(), 1u);
+    const run_record r = run_scenario_recorded(s);
+    const run_result still = run_scenario(test::straight_scenario(0.3, 60.0, 20.0));
+    const double L = s.model.hull.length;
+    double late = 0.0;
+    std::size_t inside = 0, n = 0;
+    for (const run_sample& q : r.series) {
+        const double stem = q.state.pose.x + 1.9, stern = q.state.pose.x - 1.85;
+        if (stern > 6.0 + 0.05 && stem < 10.0 - 0.05) {  // the whole hull in the lead
+            EXPECT_EQ(q.forces.total.X, 0.0) << "t = " << q.t;
+            ++inside;
+        }
+        if (stern > 10.0 + L) late += q.forces.total.X, ++n;
+    }
+    EXPECT_GT(inside, 10u);
+    ASSERT_GT(n, 100u);
+    EXPECT_NEAR(late / static_cast<double>(n), still.total.X.mean, 0.02 * std::abs(still.total.X.mean));
+    EXPECT_NE(message_of([&] { load_scenario(lead, {{"ice_field.open_water", "[{polygon_m = [[0.0, 0.0], [1.0, 1.0]]}]"}}); })
+                  .find("three points or more"),
+              std::string::npos);
+}

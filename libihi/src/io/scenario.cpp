@@ -288,6 +288,30 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
         f->optional_string("channel_file");
         f->optional_array("channel_track_m");
         f->optional_number("channel_width_m", {0.0, 1e4, true});
+        // [[ice_field.open_water]] polygon_m = [[x, y], ...]: leads and polynyas (earth frame), open
+        // water from t = 0 like an existing channel (docs/model.md §2.5).
+        f->for_each_table("open_water", [&](io::table_reader& w) {
+            const toml::node* poly = w.raw().get("polygon_m");
+            const toml::array* a = poly ? poly->as_array() : nullptr;
+            ring region;
+            if (a)
+                for (const toml::node& n : *a) {
+                    const toml::array* q = n.as_array();
+                    if (!q || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
+                        region.clear();
+                        break;
+                    }
+                    region.push_back({(*q)[0].value<double>().value_or(0.0), (*q)[1].value<double>().value_or(0.0)});
+                }
+            if (region.size() < 3) {
+                const std::string what = "expected [[x, y], ...] in metres (earth frame), three points or more";
+                if (poly) w.fail_node(*poly, "polygon_m", what);
+                w.fail("polygon_m", "missing: " + what);
+            }
+            w.optional_array("polygon_m");
+            w.finish();
+            s.model.initial_channel.existing.push_back(std::move(region));
+        });
         const toml::node* v = f->raw().get("drift_velocity_mps");
         const bool table = f->raw().get("drift_table") != nullptr;
         if (v && table) f->fail_node(*v, "drift_velocity_mps", "given with drift_table (allowed: one of them)");
