@@ -186,7 +186,7 @@ TEST(IceDrift, BadDriftTablesNameTheFileAndLine) {
     EXPECT_NE(message_of([&] { load_scenario(base, {{"ice_field.drift_velocity_mps", "[1.0]"}}); }).find("expected [vx, vy]"),
               std::string::npos);
     EXPECT_NE(message_of([&] { load_scenario(base, {{"ice_field.drift_velocty_mps", "[1.0, 0.0]"}}); })
-                  .find("unknown key (allowed: channel_file, channel_track_m, channel_width_m, drift_table, drift_velocity_mps)"),
+                  .find("unknown key (allowed: channel_file, channel_track_m, channel_width_m, drift_table, drift_velocity_mps, open_water, region)"),
               std::string::npos);
     model_def m = test::straight_scenario().model;
     m.ice_drift = {{0.0, 1.0}, {0.0}, {0.0, 0.0}};
@@ -320,4 +320,60 @@ steady_from = 50.0
     EXPECT_NE(message_of([&] { load_scenario(lead, {{"ice_field.open_water", "[{polygon_m = [[0.0, 0.0], [1.0, 1.0]]}]"}}); })
                   .find("three points or more"),
               std::string::npos);
+}
+
+// Ice regions (docs/model.md §2.6). A region covering the whole track with the ice of [ice] is
+// that ice: the same loads to the last bit (the pieces use constants computed from equal ice).
+TEST(IceRegion, ARegionWithTheSameIceEverywhereIsUniformIceBitForBit) {
+    const scenario uniform = test::straight_scenario(0.3, 16.0, 8.0);
+    scenario field = uniform;
+    field.model.ice_regions = {{ring{{-100.0, -100.0}, {100.0, -100.0}, {100.0, 100.0}, {-100.0, 100.0}}, uniform.model.ice}};
+    const run_result a = run_scenario(uniform), b = run_scenario(field);
+    EXPECT_EQ(a.total.X.mean, b.total.X.mean);
+    EXPECT_EQ(a.breaking.X.mean, b.breaking.X.mean);
+    EXPECT_EQ(a.buoyancy.X.mean, b.buoyancy.X.mean);
+}
+
+// A ship crossing from 20 mm into 40 mm ice at x = 10 m: before the stem reaches the boundary its
+// breaking load is the 20 mm straight-ahead value, and once the stern is half a waterline length
+// past it (every contact of the bow and shoulders in the thick ice) the 40 mm value (asserted
+// within 2 %; measured equal to 6 digits). The bottom friction under the broken ice takes the
+// background ice ([ice]), so only the breaking load is compared.
+TEST(IceRegion, AShipCrossingIntoThickerIceTakesItsLoadsWithinAWaterlineLength) {
+    scenario thin = test::straight_scenario(0.3, 70.0, 20.0);
+    thin.model.ice.thickness = 0.020;
+    scenario thick = thin;
+    thick.model.ice.thickness = 0.040;
+    scenario step = thin;
+    ice_def i40 = thin.model.ice;
+    i40.thickness = 0.040;
+    step.model.ice_regions = {{ring{{10.0, -50.0}, {200.0, -50.0}, {200.0, 50.0}, {10.0, 50.0}}, i40}};
+    const run_record r = run_scenario_recorded(step);
+    const run_result a = run_scenario(thin), b = run_scenario(thick);
+    const double L = step.model.hull.length;
+    double before = 0.0, after = 0.0;
+    std::size_t nb = 0, na = 0;
+    for (const run_sample& q : r.series) {
+        const double stem = q.state.pose.x + 1.9, stern = q.state.pose.x - 1.85;
+        if (q.t >= 20.0 && stem < 10.0) before += q.forces.breaking.X, ++nb;
+        if (stern > 10.0 + 0.5 * L) after += q.forces.breaking.X, ++na;
+    }
+    ASSERT_GT(nb, 100u);
+    ASSERT_GT(na, 100u);
+    std::printf("breaking X: 20 mm %.6g / step before %.6g N; 40 mm %.6g / step after %.6g N\n", a.breaking.X.mean,
+                before / static_cast<double>(nb), b.breaking.X.mean, after / static_cast<double>(na));
+    EXPECT_NEAR(before / static_cast<double>(nb), a.breaking.X.mean, 0.02 * std::abs(a.breaking.X.mean));
+    EXPECT_NEAR(after / static_cast<double>(na), b.breaking.X.mean, 0.02 * std::abs(b.breaking.X.mean));
+}
+
+TEST(IceRegion, OverlappingRegionsAndTheCuspCycleAreRefused) {
+    model_def m = test::straight_scenario().model;
+    const ring a{{0.0, 0.0}, {10.0, 0.0}, {10.0, 10.0}, {0.0, 10.0}}, b{{5.0, 5.0}, {15.0, 5.0}, {15.0, 15.0}, {5.0, 15.0}},
+        c{{10.0, 0.0}, {20.0, 0.0}, {20.0, 10.0}, {10.0, 10.0}};
+    m.ice_regions = {{a, m.ice}, {b, m.ice}};
+    EXPECT_NE(message_of([&] { make_model(m); }).find("ice_field.region[2] overlaps ice_field.region[1]"), std::string::npos);
+    m.ice_regions = {{a, m.ice}, {c, m.ice}};  // sharing an edge: adjacent, not overlapping
+    EXPECT_NO_THROW(make_model(m));
+    m.options.breaking_process = breaking_process_kind::cusp_cycle;
+    EXPECT_NE(message_of([&] { make_model(m); }).find("ice regions work with breaking_process"), std::string::npos);
 }

@@ -156,6 +156,10 @@ model_constants make_model_constants(const model& m) {
     // exactly convex one does (placed in the earth frame, both are convex to rounding only).
     c.convex = geometry::is_convex(m.waterline()) || geometry::is_convex_to_rounding(m.waterline(), convex_rounding_turn);
     c.drift = drift_law(m.def().ice_drift);
+    for (const ice_region_def& r : m.def().ice_regions) {
+        c.region_polygons.push_back(r.polygon);
+        c.region_ice.push_back(forces::make_ice_constants(r.ice));
+    }
     return c;
 }
 
@@ -199,6 +203,26 @@ std::shared_ptr<const model> make_model(model_def def) {
                     fmt::format("model: ice_field.channel: the existing channel spans {:.3g} squares of one waterline length "
                                 "({:g} m; allowed: up to 100000)", tiles, def.hull.length));
     validate_ice_drift(def.ice_drift);
+    for (std::size_t i = 0; i < def.ice_regions.size(); ++i) {
+        ice_region_def& r = def.ice_regions[i];
+        const std::string where = fmt::format("ice_field.region[{}]", i + 1);
+        bool finite = r.polygon.size() >= 3;
+        for (const vec2& p : r.polygon) finite = finite && std::isfinite(p.x) && std::isfinite(p.y);
+        if (!finite || !geometry::is_simple(r.polygon) || std::abs(geometry::signed_area(r.polygon)) <= 0.0)
+            throw error(errc::invalid_input, fmt::format("model: {}.polygon_m: not a simple polygon of finite points with an area "
+                                                         "(allowed: >= 3 vertices, no self-crossings)", where));
+        validate_ice(r.ice, where, def.hull.scale);
+        r.ice = complete_ice(r.ice, def.hull.scale);
+        for (std::size_t j = 0; j < i; ++j)
+            if (geometry::rings_overlap(r.polygon, def.ice_regions[j].polygon))
+                throw error(errc::invalid_input, fmt::format("model: {} overlaps ice_field.region[{}] (allowed: regions that do not "
+                                                             "overlap; a point belongs to one ice)", where, j + 1));
+    }
+    if (!def.ice_regions.empty() && def.open_water)
+        throw error(errc::invalid_input, "model: ice_field.region: an open-water model has no ice");
+    if (!def.ice_regions.empty() && def.options.breaking_process == breaking_process_kind::cusp_cycle)
+        throw error(errc::invalid_input, "model: ice_field.region: ice regions work with breaking_process = \"mean_line_load\" only (the "
+                                         "cusp cycle does not take local ice yet)");
     if (!def.ice_drift.empty() && def.open_water)
         throw error(errc::invalid_input, "model: ice_field.drift: an open-water model has no ice to drift");
     def.ice = complete_ice(def.ice, def.hull.scale);

@@ -24,6 +24,9 @@ struct model_constants {
     bool convex = false;
     /// The ice's drift over time (still ice: no drift).
     drift_law drift;
+    /// Ice regions (model_def::ice_regions): polygons in the ice frame and their ice constants.
+    std::vector<ring> region_polygons;
+    std::vector<forces::ice_constants> region_ice;
 };
 
 /// Computed from a model whose segments and dimensions are set (the end of its constructor).

@@ -166,6 +166,17 @@ std::uint64_t model_fingerprint(const model& m) {
 // run, and sin/cos keep 1e-12 rad resolution there).
 constexpr double max_host_heading = 1e4;
 
+// Whether p lies inside the simple polygon r (crossing number; a point exactly on the boundary
+// may go either way).
+bool ring_contains(const ring& r, const vec2& p) noexcept {
+    bool in = false;
+    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+        const vec2 &a = r[i], &b = r[j];
+        if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+    }
+    return in;
+}
+
 // Per-step scratch of the pipeline: rebuilt by every step and never part of the simulation
 // state (write()/read() leave it out; a copy of a simulation starts with an empty one).
 struct step_context {
@@ -646,6 +657,16 @@ struct simulation::impl {
             }
             forces::add_clipped_segment(cs, i, sg, first, mc->tol, modules.ice.h);
         }
+        // Ice regions (docs/model.md §2.6): each piece takes the ice at its middle.
+        if (!mc->region_polygons.empty())
+            for (forces::contact_piece& pc : cs.pieces) {
+                const vec2 at = vec::to_earth(geo, pc.at);  // ice frame
+                for (std::size_t r = 0; r < mc->region_polygons.size(); ++r)
+                    if (ring_contains(mc->region_polygons[r], at)) {
+                        pc.ice = &mc->region_ice[r];
+                        break;
+                    }
+            }
     }
 
     bool cusp_cycle() const { return m->options().breaking_process == breaking_process_kind::cusp_cycle; }

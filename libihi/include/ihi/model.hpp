@@ -208,6 +208,13 @@ struct initial_channel_def {
 /// discs of that diameter at its vertices (simple polygons for initial_channel_def::existing).
 std::vector<ring> channel_along_track(const std::vector<vec2>& track, double width);
 
+/// A region of the ice field with its own ice: a simple polygon (earth frame at t = 0; it moves with
+/// drifting ice) and the ice there (zeros derived as for model_def::ice, from its own preset).
+struct ice_region_def {
+    ring polygon;
+    ice_def ice;
+};
+
 /// Everything that defines a model: built once, shared by many simulations.
 struct model_def {
     hull_def hull;
@@ -216,6 +223,9 @@ struct model_def {
     initial_channel_def initial_channel;
     /// Drift of the ice field (empty: still ice; docs/model.md §2.4).
     ice_drift_def ice_drift;
+    /// Regions of other level ice (docs/model.md §2.6): a contact piece inside one breaks, clears
+    /// and buoys with the region's ice, elsewhere with `ice`. Ice frame (the earth frame at t = 0).
+    std::vector<ice_region_def> ice_regions;
     double dt = 0.01;   ///< time step [s]
     /// No ice at all: the ice loads are zero and the channel is never touched (open-water free
     /// manoeuvres, e.g. the KVLCC2 verification).

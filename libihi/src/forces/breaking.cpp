@@ -93,17 +93,18 @@ force_module_result breaking(const contact_set& cs, const module_context& ctx) {
         double mode_len = 0.0;
         for (std::size_t p = sc.first; p < sc.first + sc.count; ++p) {
             const contact_piece& pc = cs.pieces[p];
+            const ice_constants& ice = pc.ice ? *pc.ice : ctx.ice;  // the region's, or the context's
             // Trapezoidal mean of the end-point line loads (docs/model.md §3.9); the mode of the
             // piece is that at its middle (or, if none there, at an end).
-            const breaking_density b0 = breaking_line_load(ctx.ice, o, pc.k0);
-            const breaking_density b1 = breaking_line_load(ctx.ice, o, pc.k1);
-            const breaking_density bm = breaking_line_load(ctx.ice, o, pc.km);
+            const breaking_density b0 = breaking_line_load(ice, o, pc.k0);
+            const breaking_density b1 = breaking_line_load(ice, o, pc.k1);
+            const breaking_density bm = breaking_line_load(ice, o, pc.km);
             r.end_modes[2 * p] = b0.mode;
             r.end_modes[2 * p + 1] = b1.mode;
             const failure_mode piece_mode = bm.mode != failure_mode::none ? bm.mode : (b0.mode != failure_mode::none ? b0.mode : b1.mode);
             if (o.breaking) {
                 const double fn = 0.5 * (b0.n + b1.n) * pc.length;
-                const vec2 F = contact_force(fn, ctx.ice.mu, resolution_kinematics(pc), sc.normal, sc.tangent);
+                const vec2 F = contact_force(fn, ice.mu, resolution_kinematics(pc), sc.normal, sc.tangent);
                 out.load += vec::moment_about_cg(pc.at, F);
                 out.normal_force += fn;
             }

@@ -64,14 +64,15 @@ force_module_result buoyancy(const contact_set& cs, const module_context& ctx) {
         vec2 strip{0.0, 0.0};
         for (std::size_t p = sc.first; p < sc.first + sc.count; ++p) {
             const contact_piece& pc = cs.pieces[p];
+            const ice_constants& ice = pc.ice ? *pc.ice : ctx.ice;  // the region's, or the context's
             if (o.buoyancy) {
                 // Strip panel below the piece, from the waterline (or from the depth the turning
                 // stage already accounts for) down to the bottom.
                 double depth = ctx.draught;
                 if (o.double_counting == double_counting_rule::delay_coverage)
-                    depth = std::max(0.0, ctx.draught - breaking_length(ctx.ice, o, resolution_kinematics(pc).vn) * std::sin(pc.km.psi));
+                    depth = std::max(0.0, ctx.draught - breaking_length(ice, o, resolution_kinematics(pc).vn) * std::sin(pc.km.psi));
                 const double area = pc.length * depth / std::sin(pc.km.psi);
-                const vec2 F = panel_buoyancy_force(ctx.ice, area, pc.km.psi, sc.normal, vec::point_velocity(cs.nu, pc.at));
+                const vec2 F = panel_buoyancy_force(ice, area, pc.km.psi, sc.normal, vec::point_velocity(cs.nu, pc.at));
                 out.load += vec::moment_about_cg(pc.at, F);
                 strip.x += F.x;
                 strip.y += F.y;

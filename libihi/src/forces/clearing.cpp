@@ -88,14 +88,15 @@ force_module_result clearing(const contact_set& cs, const module_context& ctx) {
         segment_force& out = r.segments[i];
         for (std::size_t p = sc.first; p < sc.first + sc.count; ++p) {
             const contact_piece& pc = cs.pieces[p];
-            const failure_mode m0 = ctx.breaking ? ctx.breaking->end_modes[2 * p] : breaking_line_load(ctx.ice, o, pc.k0).mode;
-            const failure_mode m1 = ctx.breaking ? ctx.breaking->end_modes[2 * p + 1] : breaking_line_load(ctx.ice, o, pc.k1).mode;
+            const ice_constants& ice = pc.ice ? *pc.ice : ctx.ice;  // the region's, or the context's
+            const failure_mode m0 = ctx.breaking ? ctx.breaking->end_modes[2 * p] : breaking_line_load(ice, o, pc.k0).mode;
+            const failure_mode m1 = ctx.breaking ? ctx.breaking->end_modes[2 * p + 1] : breaking_line_load(ice, o, pc.k1).mode;
             // Trapezoidal mean of the end-point line loads, as for breaking.
             const double fn = 0.5 *
-                              (clearing_line_load(ctx.ice, o, pc.k0, m0, cs.ship_speed, &r.floors) +
-                               clearing_line_load(ctx.ice, o, pc.k1, m1, cs.ship_speed, &r.floors)) *
+                              (clearing_line_load(ice, o, pc.k0, m0, cs.ship_speed, &r.floors) +
+                               clearing_line_load(ice, o, pc.k1, m1, cs.ship_speed, &r.floors)) *
                               pc.length;
-            const vec2 F = contact_force(fn, ctx.ice.mu, resolution_kinematics(pc), sc.normal, sc.tangent);
+            const vec2 F = contact_force(fn, ice.mu, resolution_kinematics(pc), sc.normal, sc.tangent);
             out.load += vec::moment_about_cg(pc.at, F);
             out.normal_force += fn;
         }

@@ -31,6 +31,8 @@ struct contact_piece {
     point_kinematics k1;   ///< at t1
     point_kinematics km;   ///< at the middle
     double vn_mean;        ///< 0.5 (max(0, v_n(t0)) + max(0, v_n(t1))), > 0 [m/s]
+    /// The ice at the piece (an ice region's, docs/model.md §2.6), or null: the context's ice.
+    const ice_constants* ice = nullptr;
 };
 
 /// A waterline segment with at least one piece in contact.

@@ -203,6 +203,18 @@ bool is_simple(const ring& r) {
     return guarded("simplicity test", [&] { return r.size() >= 3 && to_cgal(r).is_simple(); });
 }
 
+bool rings_overlap(const ring& a, const ring& b) {
+    return guarded("overlap test", [&] {
+        cgal_polygon pa = to_cgal(a), pb = to_cgal(b);
+        if (pa.orientation() != CGAL::COUNTERCLOCKWISE) pa.reverse_orientation();
+        if (pb.orientation() != CGAL::COUNTERCLOCKWISE) pb.reverse_orientation();
+        // Regularised: polygons that share only boundary points (adjacent regions) do not overlap.
+        cgal_set s(pa);
+        s.intersection(pb);
+        return !s.is_empty();
+    });
+}
+
 struct channel_tracker::impl {
     double tile = 0.0;  // tile size [m], 0 = one tile
     double ox = 0.0, oy = 0.0;  // origin of the tile grid [m]

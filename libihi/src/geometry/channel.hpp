@@ -93,6 +93,9 @@ bool is_convex(const ring& r);
 bool is_convex_to_rounding(const ring& r, double max_reflex_turn);
 /// CGAL simplicity test (exact).
 bool is_simple(const ring& r);
+/// Whether two simple polygons share interior points (exact, regularised: polygons that touch
+/// only along their boundaries do not overlap).
+bool rings_overlap(const ring& a, const ring& b);
 /// Signed area (shoelace) [m^2], positive for CCW.
 double signed_area(const ring& r) noexcept;
 

@@ -519,6 +519,9 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                             {"offset_at_end_m", {st.drift_offset_end.x, st.drift_offset_end.y}},
                             {"frame", "earth; the channel moves with the ice (docs/model.md §2.4)"}}}};
     }
+    if (!s.model.ice_regions.empty())
+        j["ice_field"]["regions"] = {{"count", s.model.ice_regions.size()},
+                                     {"rule", "each contact piece takes the ice of the region at its middle (docs/model.md §2.6)"}};
     if (!s.model.initial_channel.existing.empty())
         j["ice_field"]["existing_channel"] = {{"polygons", s.model.initial_channel.existing.size()},
                                               {"taken_as", "open water from t = 0 (docs/model.md §2.5)"}};

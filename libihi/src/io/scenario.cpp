@@ -49,6 +49,29 @@ void read_options(io::table_reader& t, model_options& o) {
     t.finish();
 }
 
+// polygon_m = [[x, y], ...]: a simple polygon in metres, earth frame (checked by make_model).
+ring read_polygon_m(io::table_reader& w) {
+    const toml::node* poly = w.raw().get("polygon_m");
+    const toml::array* a = poly ? poly->as_array() : nullptr;
+    ring region;
+    if (a)
+        for (const toml::node& n : *a) {
+            const toml::array* q = n.as_array();
+            if (!q || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
+                region.clear();
+                break;
+            }
+            region.push_back({(*q)[0].value<double>().value_or(0.0), (*q)[1].value<double>().value_or(0.0)});
+        }
+    if (region.size() < 3) {
+        const std::string what = "expected [[x, y], ...] in metres (earth frame), three points or more";
+        if (poly) w.fail_node(*poly, "polygon_m", what);
+        w.fail("polygon_m", "missing: " + what);
+    }
+    w.optional_array("polygon_m");
+    return region;
+}
+
 void read_ice(io::table_reader& t, ice_def& ice, bool& open_water) {
     if (auto ow = t.optional_bool("open_water"); ow && *ow) {
         open_water = true;
@@ -291,26 +314,27 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
         // [[ice_field.open_water]] polygon_m = [[x, y], ...]: leads and polynyas (earth frame), open
         // water from t = 0 like an existing channel (docs/model.md §2.5).
         f->for_each_table("open_water", [&](io::table_reader& w) {
-            const toml::node* poly = w.raw().get("polygon_m");
-            const toml::array* a = poly ? poly->as_array() : nullptr;
-            ring region;
-            if (a)
-                for (const toml::node& n : *a) {
-                    const toml::array* q = n.as_array();
-                    if (!q || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
-                        region.clear();
-                        break;
-                    }
-                    region.push_back({(*q)[0].value<double>().value_or(0.0), (*q)[1].value<double>().value_or(0.0)});
-                }
-            if (region.size() < 3) {
-                const std::string what = "expected [[x, y], ...] in metres (earth frame), three points or more";
-                if (poly) w.fail_node(*poly, "polygon_m", what);
-                w.fail("polygon_m", "missing: " + what);
-            }
-            w.optional_array("polygon_m");
+            s.model.initial_channel.existing.push_back(read_polygon_m(w));
             w.finish();
-            s.model.initial_channel.existing.push_back(std::move(region));
+        });
+        // [[ice_field.region]] polygon_m = [...] and [ice] keys: level ice of its own there
+        // (docs/model.md §2.6); keys not given are those of [ice].
+        f->for_each_table("region", [&](io::table_reader& w) {
+            ice_region_def reg;
+            reg.polygon = read_polygon_m(w);
+            reg.ice = s.model.ice;
+            ice_def& ice = reg.ice;
+            read_choice(w, "preset", io::ice_preset_names(), ice.preset);
+            ice.thickness = w.number_or("thickness", {0.0, 5.0, true}, ice.thickness);
+            ice.flexural_strength = w.number_or("flexural_strength", {0.0, 2e6, true}, ice.flexural_strength);
+            ice.crushing_strength = w.number_or("crushing_strength", {0.0, 20e6, true}, ice.crushing_strength);
+            ice.shear_strength = w.number_or("shear_strength", {0.0, 5e6, true}, ice.shear_strength);
+            ice.elastic_modulus = w.number_or("elastic_modulus", {0.0, 20e9, true}, ice.elastic_modulus);
+            ice.poisson = w.number_or("poisson", {0.0, 0.5, false, true}, ice.poisson);
+            ice.density = w.number_or("density", {700.0, ice.water_density, false, true}, ice.density);
+            ice.friction = w.number_or("friction", {0.0, 1.0}, ice.friction);
+            w.finish();
+            s.model.ice_regions.push_back(std::move(reg));
         });
         const toml::node* v = f->raw().get("drift_velocity_mps");
         const bool table = f->raw().get("drift_table") != nullptr;
