@@ -507,7 +507,8 @@ TEST(CliValidate, SamplesGiveDeterministicBandsAroundTheNominal) {
                         << "[friction]\ndistribution = \"none\"\n[drift_deg]\ndistribution = \"none\"\n";
     result r = run(base + " --samples 1 --uncertainty " + none.string() + " -o " + (dir / "n1").string());
     ASSERT_EQ(r.code, 0) << r.output;
-    for (const auto& c : results(dir / "n1")["cases"])
+    const nlohmann::json n1 = results(dir / "n1");  // named: a temporary would die before the loop body
+    for (const auto& c : n1["cases"])
         for (const char* q : {"X_N", "Y_N", "N_Nm"}) {
             const double nominal = c["predicted"]["total"][q].get<double>();
             for (const char* p : {"p5", "p50", "p95"}) EXPECT_EQ(band(c, q)[p].get<double>(), nominal) << c["case_id"] << " " << q << " " << p;
