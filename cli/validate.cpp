@@ -50,9 +50,7 @@ int comparisons::inside() const {
     return n;
 }
 
-namespace {
-
-std::vector<std::string> split(const std::string& s, char sep) {
+std::vector<std::string> split_nonempty(const std::string& s, char sep) {
     std::vector<std::string> out;
     std::string cur;
     std::istringstream in(s);
@@ -60,6 +58,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
         if (!cur.empty()) out.push_back(cur);
     return out;
 }
+
+namespace {
 
 bool selected(const std::string& id, const std::vector<std::string>& globs) {
     if (globs.empty()) return true;
@@ -160,7 +160,7 @@ matrix load_matrix(const validate_options& o) {
     for (const auto& f : files) mx.all_ids.push_back(f.stem().string());
     if (mx.all_ids.empty())
         throw ihi::error(ihi::errc::invalid_input, "--matrix: no scenario files (*.toml) in '" + o.matrix + "'");
-    const std::vector<std::string> globs = split(o.cases, ',');
+    const std::vector<std::string> globs = split_nonempty(o.cases, ',');
     for (std::size_t i = 0; i < files.size(); ++i) {
         ihi::scenario s = ihi::load_scenario(files[i].string(), ihi::cli::parse_sets(o.sets));
         if (!s.manoeuvre)

@@ -20,34 +20,6 @@ std::string trim(const std::string& s) {
     return s.substr(a, b - a + 1);
 }
 
-// A CSV line; fields may be double-quoted ("" inside quotes is a quote), as the measured data.
-std::vector<std::string> split_csv(const std::string& line) {
-    std::vector<std::string> out;
-    std::string cur;
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (quoted) {
-            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-                cur += '"';
-                ++i;
-            } else if (c == '"') {
-                quoted = false;
-            } else {
-                cur += c;
-            }
-        } else if (c == '"') {
-            quoted = true;
-        } else if (c == ',') {
-            out.push_back(trim(cur));
-            cur.clear();
-        } else {
-            cur += c;
-        }
-    }
-    out.push_back(trim(cur));
-    return out;
-}
 
 struct column {
     const char* name;
@@ -90,7 +62,7 @@ std::vector<as_run_conditions> load_conditions(const std::string& path, const st
     while (std::getline(in, line)) {
         ++n;
         if (trim(line).empty() || trim(line)[0] == '#') continue;
-        const std::vector<std::string> f = split_csv(line);
+        const std::vector<std::string> f = split_csv_fields(line);
         if (f.size() != n_columns + 2) fail("row", fmt::format("{} fields, expected {} ({})", f.size(), n_columns + 2, trim(line)));
         as_run_conditions c;
         c.case_id = f[0];

@@ -54,21 +54,12 @@ struct csv_table {
     }
 };
 
-std::vector<std::string> split_cells(const std::string& s, char sep) {
-    std::vector<std::string> out;
-    std::string cur;
-    std::istringstream in(s);
-    while (std::getline(in, cur, sep))
-        if (!cur.empty()) out.push_back(cur);
-    return out;
-}
-
 csv_table read_csv(const std::string& path) {
     csv_table t;
     std::ifstream in(path);
     std::string line;
     if (!std::getline(in, line)) return t;
-    t.head = split_cells(line, ',');
+    t.head = split_nonempty(line, ',');
     while (std::getline(in, line)) {
         std::vector<std::string> r;
         std::string cell;

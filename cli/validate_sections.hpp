@@ -19,6 +19,9 @@
 namespace ihi::cli::validate {
 
 namespace fs = std::filesystem;
+
+/// The non-empty fields of `s` split at `sep` (validate.cpp).
+std::vector<std::string> split_nonempty(const std::string& s, char sep);
 using json = nlohmann::ordered_json;
 
 /// One simulation of the validation: a matrix case (with a run directory) or a check run.

@@ -52,6 +52,10 @@ struct comparison {
     bool inside = false;     ///< |error| <= allowed
 };
 
+/// The fields of one line of ihi's CSV inputs (measured data, as-run conditions): comma-separated,
+/// optionally double-quoted ("" inside quotes is a quote), each trimmed of blanks.
+std::vector<std::string> split_csv_fields(const std::string& line);
+
 /// Compares one prediction with one measurement: inside when |predicted - measured| <=
 /// tolerance |measured| + uncertainty.
 comparison compare(const measured_value& m, double predicted);

@@ -50,19 +50,22 @@ void read_options(io::table_reader& t, model_options& o) {
 }
 
 // polygon_m = [[x, y], ...]: a simple polygon in metres, earth frame (checked by make_model).
+// [[x, y], ...] as points; empty if the node is not such an array.
+std::vector<vec2> points_of(const toml::node* node) {
+    const toml::array* a = node ? node->as_array() : nullptr;
+    std::vector<vec2> pts;
+    if (!a) return pts;
+    for (const toml::node& n : *a) {
+        const toml::array* q = n.as_array();
+        if (!q || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) return {};
+        pts.push_back({(*q)[0].value<double>().value_or(0.0), (*q)[1].value<double>().value_or(0.0)});
+    }
+    return pts;
+}
+
 ring read_polygon_m(io::table_reader& w) {
     const toml::node* poly = w.raw().get("polygon_m");
-    const toml::array* a = poly ? poly->as_array() : nullptr;
-    ring region;
-    if (a)
-        for (const toml::node& n : *a) {
-            const toml::array* q = n.as_array();
-            if (!q || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
-                region.clear();
-                break;
-            }
-            region.push_back({(*q)[0].value<double>().value_or(0.0), (*q)[1].value<double>().value_or(0.0)});
-        }
+    const ring region = points_of(poly);
     if (region.size() < 3) {
         const std::string what = "expected [[x, y], ...] in metres (earth frame), three points or more";
         if (poly) w.fail_node(*poly, "polygon_m", what);
@@ -363,17 +366,7 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
         }
         const toml::node* track = f->raw().get("channel_track_m");
         if (track) {
-            const toml::array* a = track->as_array();
-            std::vector<vec2> pts;
-            if (a)
-                for (const toml::node& n : *a) {
-                    const toml::array* q = n.as_array();
-                    if (!q || q->size() != 2 || !(*q)[0].is_number() || !(*q)[1].is_number()) {
-                        pts.clear();
-                        break;
-                    }
-                    pts.push_back({(*q)[0].value<double>().value_or(0.0), (*q)[1].value<double>().value_or(0.0)});
-                }
+            const std::vector<vec2> pts = points_of(track);
             if (pts.empty()) f->fail_node(*track, "channel_track_m", "expected [[x, y], ...] in metres (earth frame), one point or more");
             f->optional_array("channel_track_m");
             const double width = f->number("channel_width_m", {0.0, 1e4, true});

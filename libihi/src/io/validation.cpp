@@ -77,6 +77,8 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 }  // namespace
 
+std::vector<std::string> split_csv_fields(const std::string& line) { return split_csv(line); }
+
 const std::vector<std::pair<std::string, std::string>>& measured_quantities() {
     static const std::vector<std::pair<std::string, std::string>> q{
         {"X", "N"}, {"Y", "N"}, {"N", "N*m"}, {"channel_width", "m"}};
