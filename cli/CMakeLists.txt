@@ -2,7 +2,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
-add_executable(ihi_cli main.cpp bench.cpp validate.cpp validate_figures.cpp validate_report.cpp validate_shard.cpp validate_uncertainty.cpp validate_conditions.cpp calibrate.cpp options_file.cpp svg_plot.cpp hv.cpp data_path.cpp fmu.cpp fmu_documents.cpp zip_writer.cpp sweep.cpp hull_import.cpp naval.cpp)
+add_executable(ihi_cli main.cpp bench.cpp validate.cpp validate_figures.cpp validate_report.cpp validate_shard.cpp validate_uncertainty.cpp validate_conditions.cpp calibrate.cpp options_file.cpp svg_plot.cpp hv.cpp data_path.cpp fmu.cpp fmu_documents.cpp zip_writer.cpp sweep.cpp case_progress.cpp hull_import.cpp naval.cpp)
 set_target_properties(ihi_cli PROPERTIES OUTPUT_NAME ihi)
 target_link_libraries(ihi_cli PRIVATE ihi::ihi CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                               tomlplusplus::tomlplusplus ihi_fmu_description)

@@ -27,12 +27,13 @@ namespace fs = std::filesystem;
 namespace {
 
 struct import_flags {
-    std::string source, out, name;
+    std::string source, out, name, units = "m";
     double draught = 0, trim_deg = 0, heel_deg = 0, scale_ratio = 1, source_scale_ratio = 1, density = 1025, band = 0,
            k_rel = 0.25, inertia = 0;
     int segments = 160;
     ihi::hull_import_options options() const {
         ihi::hull_import_options o;
+        o.units = units;
         o.draught = draught;
         o.trim = ihi::units::deg_to_rad(trim_deg);
         o.heel = ihi::units::deg_to_rad(heel_deg);
@@ -98,7 +99,13 @@ void add_import_options(CLI::App* c, import_flags& f) {
     c->add_option("--trim-deg", f.trim_deg,
                   "trim angle [deg], > 0 by the stern (bow up); about the draught's reference point (default 0)");
     c->add_option("--heel-deg", f.heel_deg, "heel angle [deg], > 0 starboard down (default 0)");
-    c->add_option("--scale-ratio", f.scale_ratio, "lambda: write the source / lambda (default 1)");
+    c->add_option("--units", f.units,
+                  "unit of the source's coordinates: m (default), mm, cm, in, ft; converted to metres")
+        ->check(CLI::IsMember({"m", "mm", "cm", "in", "ft"}));
+    c->add_option(
+        "--scale-ratio", f.scale_ratio,
+        "lambda: write a 1:lambda model of the (full-scale) source, with model ice and tank water (default 1); "
+        "not a unit conversion: see --units");
     c->add_option(
         "--source-scale-ratio", f.source_scale_ratio,
         "the source's own scale ratio, e.g. 21.8 for a tank model's mesh at model scale (default 1: full scale)");
@@ -124,6 +131,7 @@ int run_import(import_flags f, bool offsets) {
     const import_flags d;
     std::string cmd = fmt::format("ihi hull {} {} --draught-m {:g}", offsets ? "import-offsets" : "import",
                                   fs::path(f.source).filename().string(), f.draught);
+    if (f.units != d.units) cmd += " --units " + f.units;
     if (f.trim_deg != d.trim_deg) cmd += fmt::format(" --trim-deg {:g}", f.trim_deg);
     if (f.heel_deg != d.heel_deg) cmd += fmt::format(" --heel-deg {:g}", f.heel_deg);
     if (f.scale_ratio != d.scale_ratio) cmd += fmt::format(" --scale-ratio {:g}", f.scale_ratio);
@@ -341,6 +349,7 @@ int run_show(const std::string& given, const std::string& out) {
             o.scale_ratio = h.source.scale_ratio;
             o.source_scale_ratio = h.source.source_scale_ratio;
             o.band_height = h.source.band_height;
+            o.units = h.source.units;
             const ihi::hull_import_result r = h.source.kind == "mesh" ? ihi::import_hull_mesh(src.string(), o, 21)
                                                                       : ihi::import_hull_offsets(src.string(), o, 21);
             note = r.hull.source.sha256 == h.source.sha256

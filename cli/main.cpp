@@ -148,11 +148,16 @@ void print_result(const ihi::scenario& s, const ihi::run_result& r) {
         fmt::print("ice        preset {} ({}): h {:.4g} m, sigma_f {:.4g} kPa, E {:.4g} MPa, sigma_c {:.4g} kPa, mu {:g}\n",
                    ihi::to_string(ice.preset), s.model.ice.preset == ihi::ice_preset::automatic ? "from the hull's scale" : "set in the scenario",
                    ice.thickness, 1e-3 * ice.flexural_strength, 1e-6 * ice.elastic_modulus, 1e-3 * ice.crushing_strength, ice.friction);
+        fmt::print("water      {:g} kg/m^3 ({})\n", ice.water_density,
+                   s.model.ice.water_density > 0.0 ? "set in the scenario"
+                   : s.model.hull.scale < 1.0      ? "fresh tank water: the default for a model-scale hull"
+                                                   : "sea water: the default for a full-scale hull");
         if (!background_only(s).empty()) fmt::print("ice field  {}: the line above is the background [ice] only\n", background_only(s));
     }
     fmt::print("window     {:g} s .. {:g} s (mean over the steady window)\n", r.steady_from, r.steady_to);
     if (!r.window_note.empty()) fmt::print(stderr, "ihi: warning: {}\n", r.window_note);
     for (const auto& w : s.warnings) fmt::print(stderr, "ihi: warning: {}\n", w.second);
+    for (const auto& w : r.run_warnings) fmt::print(stderr, "ihi: warning: {}\n", w.second);
     fmt::print("{:<10} {:>12} {:>12} {:>12}\n", "module", "X [N]", "Y [N]", "N [N m]");
     // Means that are zero to within rounding (e.g. Y of a straight run, -4.4e-10 N) print as 0.
     const double L = s.model.hull.length;
@@ -251,8 +256,12 @@ int main(int argc, char** argv) {
     val->add_option("--matrix", vo.matrix, "folder of case scenario files (default validation/terry_fox)");
     val->add_option("--set", vo.sets, "KEY=VALUE: replace a key in every case first (dotted key, TOML value; a bare word is a string), e.g. --set options.breaking_process=cusp_cycle; repeatable");
     val->add_flag("--quick", vo.quick, "statistics windows cut to a quarter (for tests)");
-    bool no_checks = false;
+    bool no_checks = false, with_checks = false;
     val->add_flag("--no-checks", no_checks, "skip the numerical checks (dt, segments, Froude scaling)");
+    val->add_flag(
+           "--checks", with_checks,
+           "run the numerical checks of the selected cases also with --cases (default: with the whole matrix only)")
+        ->excludes("--no-checks");
     val->add_option("--conditions", vo.conditions, "as-run conditions CSV: each listed case also runs at its measured ice, speed and drift (validation/README.md)");
     val->add_option("--samples", vo.samples, "Monte-Carlo samples per case over the input uncertainties (P5/P50/P95 bands; validation/README.md)")
         ->check(CLI::Range(1, 100000));
@@ -374,7 +383,8 @@ int main(int argc, char** argv) {
         } else if (*val && *val_merge) {
             return run_validate_merge(vmo);
         } else if (*val) {
-            vo.checks = !no_checks;
+            // The checks run with the whole matrix; with --cases only when asked (--checks).
+            vo.checks = !no_checks && (with_checks || vo.cases.empty());
             out_dir = vo.out;
             std::signal(SIGINT, on_signal);
             std::signal(SIGTERM, on_signal);

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "case_progress.hpp"
 #include "ihi/error.hpp"
 #include "ihi/scenario.hpp"
 #include "ihi/sweep.hpp"
@@ -97,33 +98,93 @@ std::string row_key(const ihi::sweep_case& c) {
     return k + ",";
 }
 
+// The status cell of a case file's row ("ok" or "error"), after its key cells.
+bool row_ok(const std::string& row, const ihi::sweep_case& c) { return row.compare(row_key(c).size(), 3, "ok,") == 0; }
+
+nlohmann::json inputs_json(const std::vector<ihi::sweep_input>& inputs) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& i : inputs) a.push_back({{"path", i.path}, {"fnv1a64", i.hash}});
+    return a;
+}
+
+// What changed between the inputs a sweep started with and today's ("" if nothing).
+std::string changed_inputs(const nlohmann::json& old, const std::vector<ihi::sweep_input>& now) {
+    if (!old.is_array()) return "the directory records no input fingerprint (made by an older ihi)";
+    std::map<std::string, std::string> was;
+    for (const auto& i : old) was[i.value("path", "")] = i.value("fnv1a64", "");
+    std::vector<std::string> what;
+    for (const auto& i : now) {
+        auto it = was.find(i.path);
+        if (it == was.end())
+            what.push_back(i.path + " (new)");
+        else if (it->second != i.hash)
+            what.push_back(i.path + " (changed)");
+        if (it != was.end()) was.erase(it);
+    }
+    for (const auto& [path, hash] : was) what.push_back(path + " (no longer named)");
+    std::string out;
+    for (const auto& w : what) out += (out.empty() ? "" : ", ") + w;
+    return out;
+}
+
+// Exit codes of `ihi sweep` (README "Sweeps"): 0 every case ran, 3 some failed, 4 all failed;
+// 2 bad input (before any case ran), 130 interrupted.
+constexpr int exit_some_failed = 3, exit_all_failed = 4;
+
 int run_shard(const sweep_command& o) {
     const ihi::sweep_def def = ihi::load_sweep(o.file);
     const auto [shard, shards] = parse_shard(o.shard);
     const std::vector<ihi::sweep_case> all = ihi::expand_sweep(def);
+    // Before anything is written or run: every sweep key is a key of the scenario.
+    ihi::check_sweep_keys(def, all.front());
+    const std::vector<ihi::sweep_input> inputs = ihi::sweep_inputs(def, all.front());
     std::vector<const ihi::sweep_case*> mine;
     for (const auto& c : all)
         if (c.index % shards == shard - 1) mine.push_back(&c);
     const std::string header = table_header(all.front());
     const fs::path dir(o.out), cases = dir / "cases";
-    std::error_code ec;
-    fs::create_directories(cases, ec);
-    if (!fs::is_directory(cases)) throw ihi::error(ihi::errc::io_error, cases.string() + ": cannot create the directory");
     const fs::path manifest = dir / "sweep.json";
-    nlohmann::json m = {{"sweep", fs::absolute(o.file).lexically_normal().string()}, {"base", def.base},
-                        {"cases", all.size()}, {"shard", shard}, {"shards", shards}, {"header", header}};
+    nlohmann::json m = {{"sweep", fs::absolute(o.file).lexically_normal().string()},
+                        {"base", def.base},
+                        {"cases", all.size()},
+                        {"shard", shard},
+                        {"shards", shards},
+                        {"header", header},
+                        {"inputs", inputs_json(inputs)}};
+    std::error_code ec;
     if (fs::exists(manifest)) {
         const nlohmann::json old = nlohmann::json::parse(read_text(manifest), nullptr, false);
         if (old.is_discarded() || old.value("header", "") != header || old.value("cases", 0u) != all.size() ||
             old.value("shard", 0u) != shard || old.value("shards", 0u) != shards)
             throw ihi::error(ihi::errc::invalid_input, fmt::format("{}: holds another sweep or shard (allowed: the same sweep file "
                                                                    "and --shard to resume, or a new directory)", dir.string()));
-    } else {
-        write_atomically(manifest, m.dump(2) + "\n");
+        const std::string changed = changed_inputs(old.contains("inputs") ? old["inputs"] : nlohmann::json(), inputs);
+        if (!changed.empty() && !o.restart) {
+            std::size_t finished = 0;
+            for (const auto* c : mine) finished += fs::exists(cases / (c->name + ".csv")) ? 1 : 0;
+            throw ihi::error(
+                ihi::errc::invalid_input,
+                fmt::format("{}: the sweep's inputs changed since its {} finished case(s) ran: {}; their rows would be "
+                            "stale (allowed: start over with `ihi sweep {} -o {} --restart`, which re-runs every case, "
+                            "or give a new -o directory, or restore the inputs)",
+                            dir.string(), finished, changed, o.file, o.out));
+        }
     }
-    // Resume: a case whose file exists (written only when the case ended) is done.
+    if (o.restart) {  // start over: the old cases and tables go, the manifest is rewritten below
+        fs::remove_all(cases, ec);
+        fs::remove(dir / "results.csv", ec);
+        fs::remove(manifest, ec);
+    }
+    fs::create_directories(cases, ec);
+    if (!fs::is_directory(cases))
+        throw ihi::error(ihi::errc::io_error, cases.string() + ": cannot create the directory");
+    if (!fs::exists(manifest)) write_atomically(manifest, m.dump(2) + "\n");
+    // Resume: a case whose file exists (written only when the case ended) and that ran is done;
+    // a case that failed runs again (the inputs are the same, so a failure from a since-fixed
+    // file shows up as a change above, not here).
     std::vector<std::string> rows(mine.size());
     std::vector<std::size_t> todo;
+    std::size_t earlier = 0, rerun = 0;
     for (std::size_t k = 0; k < mine.size(); ++k) {
         const fs::path f = cases / (mine[k]->name + ".csv");
         if (!fs::exists(f)) {
@@ -134,9 +195,16 @@ int run_shard(const sweep_command& o) {
         if (text.compare(0, header.size(), header) != 0 || text.compare(header.size(), row_key(*mine[k]).size(), row_key(*mine[k])) != 0)
             throw ihi::error(ihi::errc::invalid_input, fmt::format("{}: is a case of another sweep (allowed: a new directory)", f.string()));
         rows[k] = text.substr(header.size());
+        if (row_ok(rows[k], *mine[k])) {
+            ++earlier;
+        } else {
+            ++rerun;
+            todo.push_back(k);
+        }
     }
-    std::mutex print_mutex;
-    std::size_t done = 0, failed = 0;
+    ihi::cli::case_progress progress("ihi sweep", todo.size(), !o.quiet);
+    std::mutex failures_mutex;
+    std::vector<std::pair<std::size_t, std::string>> failures;  // (case index, error)
     ihi::run_sweep_outcomes(
         todo.size(), [&](std::size_t j) { return ihi::load_scenario(def.base, mine[todo[j]]->overrides()); }, o.jobs,
         [&](std::size_t j, const ihi::sweep_outcome& out) {
@@ -144,19 +212,36 @@ int run_shard(const sweep_command& o) {
             const std::string row = table_row(c, out);
             write_atomically(cases / (c.name + ".csv"), header + row);
             rows[todo[j]] = row;
-            std::lock_guard<std::mutex> lock(print_mutex);
-            ++done;
             if (!out.ok()) {
-                ++failed;
-                fmt::print(stderr, "ihi sweep: {} failed: {}\n", c.name, out.error);
+                {
+                    std::lock_guard<std::mutex> lock(failures_mutex);
+                    failures.emplace_back(c.index, out.error);
+                }
+                progress.note(fmt::format("ihi sweep: {} failed: {}", c.name, out.error));
             }
+            progress.done(c.name, out.ok(), out.ok() ? "ok" : "failed");
         });
+    progress.finish();
     std::string table = header;
     for (const auto& r : rows) table += r;
     write_atomically(dir / "results.csv", table);
-    fmt::print("sweep {}: shard {}/{}: {} of {} cases ({} run now, {} done earlier, {} failed) -> {}\n", o.file, shard, shards, mine.size(),
-               all.size(), done, mine.size() - todo.size(), failed, (dir / "results.csv").string());
-    return 0;
+    fmt::print("sweep {}: shard {}/{}: {} of {} cases ({} run now{}, {} done earlier, {} failed) -> {}\n", o.file,
+               shard, shards, mine.size(), all.size(), todo.size(),
+               rerun > 0 ? fmt::format(" of which {} failed before", rerun) : "", earlier, failures.size(),
+               (dir / "results.csv").string());
+    if (failures.empty()) return 0;
+    std::sort(failures.begin(), failures.end());
+    std::string names;
+    for (std::size_t i = 0; i < failures.size() && i < 10; ++i) names += (i ? ", " : "") + all[failures[i].first].name;
+    if (failures.size() > 10) names += fmt::format(", ... ({} more)", failures.size() - 10);
+    const bool every = failures.size() == mine.size();
+    fmt::print(stderr, "ihi sweep: {} of {} case(s) failed ({}); the first error ({}): {}\n", failures.size(),
+               mine.size(), names, all[failures.front().first].name, failures.front().second);
+    fmt::print(stderr,
+               "ihi sweep: their rows in {} have status \"error\"; fix the cause and run the same command again "
+               "to re-run them (exit code {})\n",
+               (dir / "results.csv").string(), every ? exit_all_failed : exit_some_failed);
+    return every ? exit_all_failed : exit_some_failed;
 }
 
 int run_merge(const sweep_command& o) {
@@ -215,6 +300,8 @@ void register_sweep(CLI::App& app, sweep_command& c) {
     c.cmd->add_option("-o,--output", c.out, "output directory (results.csv, cases/; resumable)");
     c.cmd->add_option("--shard", c.shard, "run only shard I of N (cases with index mod N = I - 1), e.g. 2/8");
     c.cmd->add_option("-j,--jobs", c.jobs, "parallel simulations (default: one per core)")->check(CLI::Range(0, 1024));
+    c.cmd->add_flag("--restart", c.restart, "discard the directory's finished cases and run every case again");
+    c.cmd->add_flag("-q,--quiet", c.quiet, "no progress lines on stderr (failures and the summary are still printed)");
     c.cmd->require_subcommand(0, 1);
     c.merge = c.cmd->add_subcommand("merge", "join the tables of shards into one (the unsharded table, byte for byte)");
     c.merge->add_option("dirs", c.dirs, "output directories of the shards")->required();

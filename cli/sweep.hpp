@@ -12,6 +12,8 @@ struct sweep_command {
     CLI::App* merge = nullptr;  ///< `ihi sweep merge`
     std::string file, out, shard = "1/1";
     int jobs = 0;
+    bool restart = false;  ///< --restart: discard finished cases, run all
+    bool quiet = false;    ///< -q: no progress lines
     std::vector<std::string> dirs;
     std::string merged;  ///< merge output; empty = stdout
 };

@@ -109,8 +109,11 @@ void run_jobs(std::vector<job>& jobs, std::size_t n_checks, int jobs_option, con
                 ++done;  // every 20th sample only
                 return;
             }
-            fmt::print("  [{:>2}/{}] {:<34} {}\n", ++done, jobs.size(), jobs[i].id,
+            // Progress on stderr, a line per case, flushed: piped (a log, a cluster job) it appears as
+            // the case ends, not at the end of the run.
+            fmt::print(stderr, "  [{:>2}/{}] {:<34} {}\n", ++done, jobs.size(), jobs[i].id,
                        out.ok() ? fmt::format("{:.1f} s wall", out.result.wall_time) : "FAILED: " + out.error);
+            std::fflush(stderr);
         },
         true);
     for (std::size_t i = 0; i < jobs.size(); ++i) {
@@ -207,14 +210,12 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
     if (!o.checks) return checks;
     auto& jobs = mx.jobs;
     const auto& base = mx.base;
-    auto need_base = [&](const std::string& id) {
-        for (const auto& j : jobs)
-            if (j.id == id) return;
-        jobs.push_back({id, base.at(id), true, {}, {}, {}, -1, {}});
+    // The checks of the selected cases only: --cases selects exactly what it matches.
+    auto selected_case = [&](const std::string& id) {
+        return std::any_of(jobs.begin(), jobs.end(), [&](const job& j) { return j.id == id; });
     };
     for (const std::string b : {"straight_v030", "turn_r10_v030"}) {
-        if (!base.count(b)) continue;
-        need_base(b);
+        if (!base.count(b) || !selected_case(b)) continue;
         job h{"check_dt_" + b, base.at(b), false, {}, {}, {}, -1, {}};
         h.sc.model.dt *= 0.5;
         jobs.push_back(h);
@@ -224,7 +225,7 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
         jobs.push_back(g);
         checks.push_back({g.id, b, "segments per side doubled"});
     }
-    if (base.count("straight_v030")) {
+    if (base.count("straight_v030") && selected_case("straight_v030")) {
         const ihi::scenario& m = base.at("straight_v030");
         fs::path full = fs::path(o.matrix) / "../../hulls/terry_fox_full.toml";
         if (fs::exists(full)) {
@@ -234,6 +235,8 @@ std::vector<check_def> add_checks(const validate_options& o, matrix& mx) {
             // The same (model) ice, Froude-scaled: values left derived (0, NaN) stay derived,
             // at the full-scale hull's scale.
             f.sc.model.ice.preset = ihi::complete_ice(m.model.ice, m.model.hull.scale).preset;
+            // and the same water (Froude scaling keeps densities; the full-scale default is sea water)
+            f.sc.model.ice.water_density = ihi::complete_ice(m.model.ice, m.model.hull.scale).water_density;
             f.sc.model.ice.thickness *= lam;
             f.sc.model.ice.flexural_strength *= lam;
             f.sc.model.ice.crushing_strength *= lam;

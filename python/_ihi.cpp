@@ -64,7 +64,17 @@ std::string toml_text(const std::string& key, py::handle h) {
             return py::str(py::int_(v)).cast<std::string>();
         return ihi::toml_number(py::float_(v).cast<double>());
     }
-    throw py::type_error(key + ": expected a bool, int, float or str, got " + py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
+    // A list or tuple (or a 1-D array) is a TOML array: [x, y] points, [[x, y], ...] polygons.
+    if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) || py::hasattr(v, "tolist")) {
+        const py::object seq = py::hasattr(v, "tolist") ? v.attr("tolist")() : v;
+        if (py::isinstance<py::list>(seq) || py::isinstance<py::tuple>(seq)) {
+            std::string out = "[";
+            for (const py::handle item : seq) out += (out.size() > 1 ? ", " : "") + toml_text(key, item);
+            return out + "]";
+        }
+    }
+    throw py::type_error(key + ": expected a bool, int, float, str or a list of them, got " +
+                         py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
 }
 
 std::vector<std::pair<std::string, std::string>> key_values(const py::object& d, const std::string& what) {
@@ -110,59 +120,13 @@ py::array_t<double> column(std::size_t n, F f) {
     return a;
 }
 
-// Time series with the column names of timeseries.csv.
+// Time series: the columns of timeseries.csv, the same names in the same order (one definition:
+// the library's timeseries layout, run_record::columns), a row per step.
 py::dict series_dict(const ihi::run_record& rec) {
     py::dict d;
-    const auto& s = rec.series;
-    const std::size_t n = s.size();
-    d["t_s"] = column(n, [&](std::size_t i) { return s[i].t; });
-    d["x_m"] = column(n, [&](std::size_t i) { return s[i].state.pose.x; });
-    d["y_m"] = column(n, [&](std::size_t i) { return s[i].state.pose.y; });
-    d["psi_rad"] = column(n, [&](std::size_t i) { return s[i].state.pose.psi; });
-    d["u_mps"] = column(n, [&](std::size_t i) { return s[i].state.velocity.u; });
-    d["v_mps"] = column(n, [&](std::size_t i) { return s[i].state.velocity.v; });
-    d["r_radps"] = column(n, [&](std::size_t i) { return s[i].state.velocity.r; });
-    const std::pair<const char*, ihi::generalized_force ihi::force_breakdown::*> mods[] = {
-        {"breaking", &ihi::force_breakdown::breaking}, {"clearing", &ihi::force_breakdown::clearing},
-        {"buoyancy", &ihi::force_breakdown::buoyancy}, {"total", &ihi::force_breakdown::total}};
-    for (const auto& [name, mod] : mods) {
-        d[py::str(std::string("X_") + name + "_N")] = column(n, [&, field = mod](std::size_t i) { return (s[i].forces.*field).X; });
-        d[py::str(std::string("Y_") + name + "_N")] = column(n, [&, field = mod](std::size_t i) { return (s[i].forces.*field).Y; });
-        d[py::str(std::string("N_") + name + "_Nm")] = column(n, [&, field = mod](std::size_t i) { return (s[i].forces.*field).N; });
-    }
-    if (rec.smoothed.size() == n)  // [output] smoothing_s > 0: the smoothed loads beside the raw ones
-        for (const auto& [name, mod] : mods) {
-            const auto& sm = rec.smoothed;
-            d[py::str(std::string("X_") + name + "_smoothed_N")] =
-                column(n, [&, field = mod](std::size_t i) { return (sm[i].*field).X; });
-            d[py::str(std::string("Y_") + name + "_smoothed_N")] =
-                column(n, [&, field = mod](std::size_t i) { return (sm[i].*field).Y; });
-            d[py::str(std::string("N_") + name + "_smoothed_Nm")] =
-                column(n, [&, field = mod](std::size_t i) { return (sm[i].*field).N; });
-        }
-    d["contact_length_m"] = column(n, [&](std::size_t i) { return s[i].contact.contact_length; });
-    d["n_contact"] = column(n, [&](std::size_t i) { return s[i].contact.n_contact; });
-    d["n_crushing"] = column(n, [&](std::size_t i) { return s[i].contact.n_crushing; });
-    d["n_bending"] = column(n, [&](std::size_t i) { return s[i].contact.n_bending; });
-    d["n_shear"] = column(n, [&](std::size_t i) { return s[i].contact.n_shear; });
-    d["drift_rad"] = column(n, [&](std::size_t i) { return ihi::drift_angle(s[i].state.velocity); });
-    if (!rec.actuators.empty()) {
-        const auto& a = rec.actuators;
-        const auto& h = rec.hydro;
-        d["rudder_rad"] = column(n, [&](std::size_t i) { return a[i].rudder; });
-        d["rudder_order_rad"] = column(n, [&](std::size_t i) { return a[i].order.rudder; });
-        d["propeller_rate_rps"] = column(n, [&](std::size_t i) { return a[i].propeller_rate; });
-        d["propeller_order_rps"] = column(n, [&](std::size_t i) { return a[i].order.propeller_rate; });
-        d["thrust_N"] = column(n, [&](std::size_t i) { return h[i].thrust; });
-        d["advance_ratio"] = column(n, [&](std::size_t i) { return h[i].advance_ratio; });
-        const std::pair<const char*, ihi::generalized_force ihi::hydro_breakdown::*> parts[] = {
-            {"hull", &ihi::hydro_breakdown::hull}, {"propeller", &ihi::hydro_breakdown::propeller}, {"rudder", &ihi::hydro_breakdown::rudder}};
-        for (const auto& [name, part] : parts) {
-            d[py::str(std::string("X_") + name + "_N")] = column(n, [&, field = part](std::size_t i) { return (h[i].*field).X; });
-            d[py::str(std::string("Y_") + name + "_N")] = column(n, [&, field = part](std::size_t i) { return (h[i].*field).Y; });
-            d[py::str(std::string("N_") + name + "_Nm")] = column(n, [&, field = part](std::size_t i) { return (h[i].*field).N; });
-        }
-    }
+    const std::size_t nc = rec.columns.size(), n = nc > 0 ? rec.table.size() / nc : 0;
+    for (std::size_t c = 0; c < nc; ++c)
+        d[py::str(rec.columns[c])] = column(n, [&](std::size_t i) { return rec.table[i * nc + c]; });
     return d;
 }
 
@@ -318,38 +282,53 @@ PYBIND11_MODULE(_ihi, m) {
                 .cast<std::string>();
         });
 
-    py::class_<ihi::ice_def>(m, "Ice", "Level-ice and water properties (SI). Values left at their 'derived' default (0; -1 for the "
-                                       "friction) are filled when a Model is built, from the preset and the hull's scale: thickness "
-                                       "and flexural strength of the Terry Fox tank ice (40 mm, 31.5 kPa at 1:21.8) Froude-scaled to the "
-                                       "hull, then E, crushing and shear strength and friction from the preset (model_ice: ratios of "
-                                       "tank ice; sea_ice: first-year sea ice; automatic: by the hull's scale).")
-        .def(py::init([](double thickness, double flexural_strength, double crushing_strength, double shear_strength, double elastic_modulus,
-                         double poisson, double density, double water_density, double friction, const std::string& preset) {
+    py::class_<ihi::ice_def>(
+        m, "Ice",
+        "Level-ice and water properties (SI). Values left at their 'derived' default (0; -1 for the "
+        "friction) are filled when a Model is built, from the preset and the hull's scale: thickness "
+        "and flexural strength of the Terry Fox tank ice (40 mm, 31.5 kPa at 1:21.8) Froude-scaled to the "
+        "hull, then E, crushing and shear strength and friction from the preset (model_ice: ratios of "
+        "tank ice; sea_ice: first-year sea ice; automatic: by the hull's scale).")
+        .def(py::init([](double thickness, double flexural_strength, double crushing_strength, double shear_strength,
+                         double elastic_modulus, double poisson, double density, double water_density, double friction,
+                         const std::string& preset) {
                  ihi::ice_def d{thickness, flexural_strength, crushing_strength, shear_strength, elastic_modulus,
                                 poisson, density, water_density, friction, ihi::ice_preset::automatic};
-                 if (preset == "model_ice") d.preset = ihi::ice_preset::model_ice;
-                 else if (preset == "sea_ice") d.preset = ihi::ice_preset::sea_ice;
+                 if (preset == "model_ice")
+                     d.preset = ihi::ice_preset::model_ice;
+                 else if (preset == "sea_ice")
+                     d.preset = ihi::ice_preset::sea_ice;
                  else if (preset != "automatic")
                      throw ihi::error(ihi::errc::invalid_input, "ice.preset: '" + preset + "' is not a valid choice (allowed: automatic, model_ice, sea_ice)");
                  return d;
              }),
              "thickness"_a = 0.0, "flexural_strength"_a = 0.0, "crushing_strength"_a = 0.0, "shear_strength"_a = 0.0,
-             "elastic_modulus"_a = 0.0, "poisson"_a = 0.3, "density"_a = 900.0, "water_density"_a = 1000.0, "friction"_a = -1.0,
-             "preset"_a = "automatic",
-             "Level ice; the values are checked when a Model is built (ihi.InputError names the field and the allowed range).")
-        .def_property_readonly("preset", [](const ihi::ice_def& i) { return std::string(ihi::to_string(i.preset)); },
-                               "automatic, model_ice or sea_ice")
-        .def_readwrite("thickness", &ihi::ice_def::thickness, "h [m]; 0 = the Terry Fox tank ice (40 mm) Froude-scaled to the hull")
-        .def_readwrite("flexural_strength", &ihi::ice_def::flexural_strength, "sigma_f [Pa]; 0 = the Terry Fox tank ice (31.5 kPa) Froude-scaled to the hull")
-        .def_readwrite("crushing_strength", &ihi::ice_def::crushing_strength, "sigma_c [Pa]; 0 = from the preset (model_ice: 2.5 sigma_f; sea_ice: 3 MPa)")
+             "elastic_modulus"_a = 0.0, "poisson"_a = 0.3, "density"_a = 900.0, "water_density"_a = 0.0,
+             "friction"_a = -1.0, "preset"_a = "automatic",
+             "Level ice; the values are checked when a Model is built (ihi.InputError names the field and the allowed "
+             "range).")
+        .def_property_readonly(
+            "preset", [](const ihi::ice_def& i) { return std::string(ihi::to_string(i.preset)); },
+            "automatic, model_ice or sea_ice")
+        .def_readwrite("thickness", &ihi::ice_def::thickness,
+                       "h [m]; 0 = the Terry Fox tank ice (40 mm) Froude-scaled to the hull")
+        .def_readwrite("flexural_strength", &ihi::ice_def::flexural_strength,
+                       "sigma_f [Pa]; 0 = the Terry Fox tank ice (31.5 kPa) Froude-scaled to the hull")
+        .def_readwrite("crushing_strength", &ihi::ice_def::crushing_strength,
+                       "sigma_c [Pa]; 0 = from the preset (model_ice: 2.5 sigma_f; sea_ice: 3 MPa)")
         .def_readwrite("shear_strength", &ihi::ice_def::shear_strength, "tau_s [Pa]; 0 = 1.25 sigma_f (both presets)")
-        .def_readwrite("elastic_modulus", &ihi::ice_def::elastic_modulus, "E [Pa]; 0 = from the preset (model_ice: 2000 sigma_f; sea_ice: 5 GPa)")
+        .def_readwrite("elastic_modulus", &ihi::ice_def::elastic_modulus,
+                       "E [Pa]; 0 = from the preset (model_ice: 2000 sigma_f; sea_ice: 5 GPa)")
         .def_readwrite("poisson", &ihi::ice_def::poisson, "nu [-]")
         .def_readwrite("density", &ihi::ice_def::density, "rho_i [kg/m^3]")
-        .def_readwrite("water_density", &ihi::ice_def::water_density, "rho_w [kg/m^3]")
-        .def_readwrite("friction", &ihi::ice_def::friction, "hull-ice friction coefficient [-]; -1 = from the preset (model_ice: 0.01; sea_ice: 0.1)")
-        .def_property_readonly("characteristic_length", [](const ihi::ice_def& i) { return ihi::characteristic_length(ihi::complete_ice(i)); },
-                               "l_c [m] (derived values completed for the Terry Fox model's scale; Model.ice has the model's)")
+        .def_readwrite("water_density", &ihi::ice_def::water_density,
+                       "rho_w [kg/m^3]; 0 = from the hull's scale: 1000 for a model, 1025 (sea water) at full scale")
+        .def_readwrite("friction", &ihi::ice_def::friction,
+                       "hull-ice friction coefficient [-]; -1 = from the preset (model_ice: 0.01; sea_ice: 0.1)")
+        .def_property_readonly(
+            "characteristic_length",
+            [](const ihi::ice_def& i) { return ihi::characteristic_length(ihi::complete_ice(i)); },
+            "l_c [m] (derived values completed for the Terry Fox model's scale; Model.ice has the model's)")
         .def("__repr__", [](const ihi::ice_def& i) {
             return py::str("Ice(thickness={!r}, flexural_strength={!r})").format(i.thickness, i.flexural_strength).cast<std::string>();
         });

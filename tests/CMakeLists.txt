@@ -6,9 +6,10 @@ include(GoogleTest)
 # Tests reach internals through libihi/src (docs/architecture.md §7: the tree mirrors libihi/src).
 # Per-test timeouts: a hang is reported in minutes (unit 2 min, integration 10 min: generous for the
 # sanitizer build, which runs the same tests several times slower), the soak and long tests in 30.
-# Temporary files: each test process gets TMPDIR = a directory of its own under this build tree
-# (std::filesystem::temp_directory_path() follows TMPDIR), so two build trees, or ctest -j, never
-# share a file name.
+# Temporary files: the tests of an executable get TMPDIR = a directory of the executable's own under
+# this build tree (std::filesystem::temp_directory_path() follows TMPDIR), so two build trees never
+# share a file name; in it each test writes into a folder of its own, ihi::test::test_dir()
+# (tests/support.hpp: the test's name and process id), so the tests of ctest -j never do either.
 set(IHI_TEST_TMP_ROOT ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 function(ihi_add_test_executable name label)
   set(timeout 600)

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ihi/c/ihi.h"
 
@@ -307,7 +308,8 @@ int main(void) {
         /* the channel saved as a channel.json (C API 7): the file has the channel and the step */
         {
             char path[256];
-            snprintf(path, sizeof path, "%s/ihi_c_api_channel.json", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+            snprintf(path, sizeof path, "%s/ihi_c_api_channel-%ld.json", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp",
+                     (long)getpid());
             CHECK(ihi_sim_save_channel(h1, path) == IHI_OK);
             FILE* f = fopen(path, "rb");
             CHECK(f != NULL);

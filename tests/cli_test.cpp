@@ -44,9 +44,7 @@ result run_in(const fs::path& cwd, const std::string& env, const std::string& ar
 }  // namespace
 
 TEST(Cli, BadInputExitsTwoWithOneLineAndNoOutput) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_bad";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path scen = dir / "bad.toml";
     std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
                         << "\"\n[ice]\nthickness = -1.0\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 40\n"
@@ -57,13 +55,10 @@ TEST(Cli, BadInputExitsTwoWithOneLineAndNoOutput) {
     EXPECT_EQ(r.output, "ihi: " + scen.string() + ":4:13: ice.thickness: -1 is out of range (allowed: (0, 5])\n");
     EXPECT_FALSE(fs::exists(out));
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "bad.toml");
-    fs::remove_all(dir);
 }
 
 TEST(Cli, RunWritesTheOutputDirectory) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_run";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path scen = dir / "s.toml";
     std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
                         << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 25\n[simulation]\ndt = 0.01\n"
@@ -74,14 +69,12 @@ TEST(Cli, RunWritesTheOutputDirectory) {
     EXPECT_NE(r.output.find("real-time factor"), std::string::npos);
     for (const char* f : {"timeseries.csv", "summary.json", "waterline_loads.csv", "channel.json", "channel.svg"})
         EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
-    fs::remove_all(dir);
 }
 
 TEST(Cli, MissingRelativeInputSaysWhatItWasResolvedAgainst) {
     // A relative path on the command line is looked up from the working directory, then in
     // $IHI_DATA_DIR, then in the installed data folder: the message names each folder tried.
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_notfound";
-    fs::remove_all(dir);
+    const fs::path dir = ihi::test::test_dir();
     fs::create_directories(dir / "data");
     const std::string cwd = fs::canonical(dir).string(), data = (dir / "data").string();
     for (const std::string args :
@@ -102,22 +95,19 @@ TEST(Cli, MissingRelativeInputSaysWhatItWasResolvedAgainst) {
     const result ok = run_in(dir, "IHI_DATA_DIR=" + data, "hull check hulls/tf.toml");
     EXPECT_EQ(ok.code, 0) << ok.output;
     EXPECT_FALSE(fs::exists(dir / "x.toml"));
-    fs::remove_all(dir);
 }
 
 TEST(Cli, HullGenerateAndCheck) {
-    const fs::path out = fs::temp_directory_path() / "ihi_cli_hull.toml";
+    const fs::path out = ihi::test::test_dir() / "ihi_cli_hull.toml";
     const result g = run("hull generate " + ihi::test::source_path("hulls/terry_fox.params.toml") + " --scale-ratio 21.8 -o " + out.string());
     EXPECT_EQ(g.code, 0) << g.output;
     const result c = run("hull check " + out.string());
     EXPECT_EQ(c.code, 0) << c.output;
     EXPECT_NE(c.output.find("ok"), std::string::npos);
-    fs::remove(out);
 }
 
 TEST(Cli, RefusesToReplaceWhatIsNotARunDirectory) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_refuse";
-    fs::remove_all(dir);
+    const fs::path dir = ihi::test::test_dir();
     fs::create_directories(dir / "precious");
     std::ofstream(dir / "precious" / "thesis.tex") << "keep me";
     std::ofstream(dir / "afile") << "keep me too";
@@ -135,13 +125,10 @@ TEST(Cli, RefusesToReplaceWhatIsNotARunDirectory) {
     // An earlier run directory is replaced.
     EXPECT_EQ(run("run " + scen.string() + " -o " + (dir / "out").string()).code, 0);
     EXPECT_EQ(run("run " + scen.string() + " -o " + (dir / "out").string()).code, 0);
-    fs::remove_all(dir);
 }
 
 TEST(Cli, InterruptedRunLeavesNoOutput) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_sigint";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path scen = dir / "long.toml";
     std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
                         << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 100000\n[simulation]\ndt = 0.01\n";
@@ -163,13 +150,10 @@ TEST(Cli, InterruptedRunLeavesNoOutput) {
         for (const auto& e : fs::directory_iterator(dir))
             EXPECT_EQ(e.path().filename().string().find(".out_"), std::string::npos) << "left behind: " << e.path();
     }
-    fs::remove_all(dir);
 }
 
 TEST(Cli, UnwritableDestinationIsAClearError) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_unwritable";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     std::ofstream(dir / "a_file") << "x";
     const fs::path scen = dir / "s.toml";
     std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
@@ -177,7 +161,6 @@ TEST(Cli, UnwritableDestinationIsAClearError) {
     const result r = run("run " + scen.string() + " -o " + (dir / "a_file" / "out").string());
     EXPECT_EQ(r.code, 1) << r.output;
     EXPECT_NE(r.output.find("cannot create the output's parent directory"), std::string::npos) << r.output;
-    fs::remove_all(dir);
 }
 
 namespace {
@@ -307,9 +290,7 @@ void check_report_svgs(const std::string& html) {
 }  // namespace
 
 TEST(CliValidate, ReducedMatrixWritesReportAndResultsWithComparisons) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     // Synthetic measured data: straight_v030 X = -100 N (+-15 %: the prediction, about -103 N,
     // is inside), turn_r10_v030 N = -100 N m with a 10 % tolerance (the prediction, about
     // -228 N m, is outside), and a case that is not run (compared nowhere, counted).
@@ -319,8 +300,8 @@ TEST(CliValidate, ReducedMatrixWritesReportAndResultsWithComparisons) {
                         << "turn_r10_v030,N,-100,N*m,,synthetic,10\n"
                         << "backing_v020,X,-50,N,,synthetic,\n";
     const fs::path out = dir / "report";
-    const result r = run("validate --quick -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") + " --cases " + reduced_cases +
-                         " --measured " + meas.string() + " -o " + out.string());
+    const result r = run("validate --quick --checks -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") +
+                         " --cases " + reduced_cases + " --measured " + meas.string() + " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     const std::string html = slurp(out / "report.html");
     for (const char* id : {"fig1", "fig2", "fig3a", "fig3b", "fig4a", "fig4b", "fig5a", "fig5b", "fig5c", "fig5d", "fig6a", "fig6b", "fig6c", "fig7"})
@@ -353,7 +334,6 @@ TEST(CliValidate, ReducedMatrixWritesReportAndResultsWithComparisons) {
         return r.output.substr(b + 2, at - b - 2);
     };
     EXPECT_EQ(count_before(announced), count_before(final_line)) << r.output;
-    fs::remove_all(dir);
 }
 
 // Level and pre-sawn twins (docs/model.md §3.11): the report draws them side by side with
@@ -361,8 +341,7 @@ TEST(CliValidate, ReducedMatrixWritesReportAndResultsWithComparisons) {
 // level run's breaking module (pieces of the breaking length: the same contacts and pieces). The
 // cusp cycle leaves the pre-sawn cases out, saying so.
 TEST(CliValidate, PreSawnTwinsAndTheDecomposition) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_presawn";
-    fs::remove_all(dir);
+    const fs::path dir = ihi::test::test_dir();
     const std::string matrix = ihi::test::source_path("validation/terry_fox");
     const std::string cases = "straight_v030,presawn_straight_v030,drift_r10_v030_p05,presawn_drift_r10_v030_p05";
     const result r = run("validate --quick --no-checks -j 2 --matrix " + matrix + " --cases " + cases + " -o " +
@@ -395,13 +374,10 @@ TEST(CliValidate, PreSawnTwinsAndTheDecomposition) {
                   "presawn_straight_v030 skipped: pre-sawn ice runs with breaking_process = \"mean_line_load\" only"),
               std::string::npos)
         << cusp.output;
-    fs::remove_all(dir);
 }
 
 TEST(CliValidate, BadMeasuredFileFailsBeforeRunningAndWritesNothing) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_bad";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path meas = dir / "measured.csv";
     std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source\nstraight_v030,X,-100,kg,,x\n";
     const fs::path out = dir / "report";
@@ -428,7 +404,6 @@ TEST(CliValidate, BadMeasuredFileFailsBeforeRunningAndWritesNothing) {
     EXPECT_TRUE(fs::exists(keep / "notes.txt"));
     fs::remove_all(keep);
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path(), meas);
-    fs::remove_all(dir);
 }
 
 namespace {
@@ -470,14 +445,13 @@ std::map<std::string, std::string> validation_without_timing(const fs::path& dir
 }  // namespace
 
 TEST(CliValidate, TwoShardsMergedEqualOneRun) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_shards";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path meas = dir / "measured.csv";
     std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n"
                         << "straight_v030,X,-0.1,kN,2,synthetic,\nturn_r10_v030,N,-100,N*m,,synthetic,10\n";
     // Three cases and the five check runs (eight jobs): each shard holds cases and check runs.
-    const std::string args = "validate --quick -j 2 --matrix " + ihi::test::source_path("validation/terry_fox") +
+    const std::string args = "validate --quick --checks -j 2 --matrix " +
+                             ihi::test::source_path("validation/terry_fox") +
                              " --cases straight_v030,turn_r10_v030,backing_v020 --measured " + meas.string();
     result r = run(args + " -o " + (dir / "one").string());
     ASSERT_EQ(r.code, 0) << r.output;
@@ -532,13 +506,10 @@ TEST(CliValidate, TwoShardsMergedEqualOneRun) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("changed since the shards ran"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(bad));
-    fs::remove_all(dir);
 }
 
 TEST(CliValidate, SamplesGiveDeterministicBandsAroundTheNominal) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_samples";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const std::string base = "validate --quick --no-checks --matrix " + ihi::test::source_path("validation/terry_fox") +
                              " --cases straight_v030,drift_r10_v030_p05";
     auto results = [&](const fs::path& out) { return nlohmann::json::parse(slurp(out / "results.json")); };
@@ -624,13 +595,10 @@ TEST(CliValidate, SamplesGiveDeterministicBandsAroundTheNominal) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("--uncertainty: needs --samples N"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "bad"));
-    fs::remove_all(dir);
 }
 
 TEST(CliValidate, AsRunConditionsRunBesideTheNominalCases) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_validate_as_run";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const std::string header =
         "case_id,thickness_m,flexural_strength_Pa,compressive_strength_Pa,shear_strength_Pa,speed_mps,drift_deg,source\n";
     const fs::path cond = dir / "conditions.csv";
@@ -687,15 +655,12 @@ TEST(CliValidate, AsRunConditionsRunBesideTheNominalCases) {
               std::string::npos)
         << r.output;
     EXPECT_FALSE(fs::exists(dir / "bad"));
-    fs::remove_all(dir);
 }
 
 TEST(Cli, RealtimePacesTheRunAgainstTheWallClock) {
     // 1.5 s of simulated time at dt = 0.01 s: paced, the run cannot finish in less than 1.5 s of
     // wall time (a lower bound: it holds on any machine); every step is reported as paced.
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_realtime";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path scen = dir / "s.toml";
     std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
                         << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 1.5\n[simulation]\ndt = 0.01\n"
@@ -707,12 +672,10 @@ TEST(Cli, RealtimePacesTheRunAgainstTheWallClock) {
     EXPECT_GE(wall, 1.49);
     EXPECT_NE(r.output.find("realtime   150 steps paced at dt = 0.01 s: "), std::string::npos) << r.output;
     EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
-    fs::remove_all(dir);
 }
 
 TEST(CliFree, TurningCircleWritesIndicesAndActuatorColumns) {
-    const fs::path out = fs::temp_directory_path() / "ihi_cli_turn";
-    fs::remove_all(out);
+    const fs::path out = ihi::test::test_dir() / "ihi_cli_turn";
     const result r = run("run " + ihi::test::source_path("validation/kvlcc2/turning_35_stbd.toml") + " -o " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("tactical_diameter_L"), std::string::npos) << r.output;
@@ -725,12 +688,10 @@ TEST(CliFree, TurningCircleWritesIndicesAndActuatorColumns) {
     std::string header;
     std::getline(ts, header);
     EXPECT_NE(header.find(",rudder_rad,rudder_order_rad,propeller_rate_rps"), std::string::npos) << header;
-    fs::remove_all(out);
 }
 
 TEST(CliFree, HvCurveFallsWithThicknessAndBadInputIsOneLine) {
-    const fs::path csv = fs::temp_directory_path() / "ihi_cli_hv.csv";
-    fs::remove(csv);
+    const fs::path csv = ihi::test::test_dir() / "ihi_cli_hv.csv";
     const std::string scen = ihi::test::source_path("validation/free/terry_fox_self_propelled_40mm.toml");
     const result r = run("hv " + scen + " --thickness-m 0.02,0.04,0.07 -o " + csv.string());
     ASSERT_EQ(r.code, 0) << r.output;
@@ -760,9 +721,7 @@ TEST(CliFree, HvCurveFallsWithThicknessAndBadInputIsOneLine) {
 }
 
 TEST(CliFree, BadDynamicsFileNamesFileLineAndKey) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_dyn";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     std::ifstream src(ihi::test::source_path("hulls/kvlcc2_l7.dynamics.toml"));
     std::string d((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
     d.replace(d.find("f_alpha = 2.747"), 15, "f_alfa = 2.747");
@@ -774,13 +733,10 @@ TEST(CliFree, BadDynamicsFileNamesFileLineAndKey) {
     EXPECT_NE(r.output.find("d.toml:"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("rudder[1].f_alpha: missing required key"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "out"));
-    fs::remove_all(dir);
 }
 
 TEST(Cli, HullImportShowAndErrors) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_hull_import";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const std::string params = ihi::test::source_path("hulls/terry_fox.params.toml");
     result r = run("hull export-mesh " + params + " --scale-ratio 21.8 -o " + (dir / "m.stl").string());
     ASSERT_EQ(r.code, 0) << r.output;
@@ -843,9 +799,7 @@ TEST(CliNaval, EstimatedIcebreakerTurnsWithARealisticTacticalDiameter) {
     // must lie in the usual range 2.5-4.5 L (IMO MSC.137(76) §5.3.1: at most 5 L; free-running
     // 35 deg turns of ordinary ships lie at about 2.5-4.5 L, e.g. KVLCC2 3.0 L in
     // validation/kvlcc2). The linear hull (before the non-linear terms) gave 1.8 L.
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_naval";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     std::ofstream(dir / "ib100.params.toml") << icebreaker_100m_params;
     ASSERT_EQ(
         run("hull generate " + (dir / "ib100.params.toml").string() + " -o " + (dir / "ib100.toml").string()).code, 0);
@@ -873,13 +827,10 @@ TEST(CliNaval, EstimatedIcebreakerTurnsWithARealisticTacticalDiameter) {
               0);
     const ihi::run_result lin = ihi::run_scenario(ihi::load_scenario((dir / "turn.toml").string()));
     EXPECT_LT(ihi::index_value(lin.indices, "tactical_diameter_L"), 2.0);
-    fs::remove_all(dir);
 }
 
 TEST(CliNaval, HullCheckPrintsDerivedQuantitiesAndWarns) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_hullcheck";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const result ok = run("hull check " + ihi::test::source_path("hulls/terry_fox_model.toml"));
     ASSERT_EQ(ok.code, 0) << ok.output;
     for (const char* k : {"C_B          0.5854", "waterplane", "stem angle phi = atan(tan psi sin alpha) = 21.9",
@@ -897,13 +848,10 @@ TEST(CliNaval, HullCheckPrintsDerivedQuantitiesAndWarns) {
     EXPECT_NE(w.output.find("warning: C_B = m / (rho L B T) = 0.000557 is implausible"), std::string::npos) << w.output;
     EXPECT_NE(w.output.find("warning: options.segments_per_side = 6 is below the converged range"), std::string::npos)
         << w.output;
-    fs::remove_all(dir);
 }
 
 TEST(CliNaval, StraightRunPrintsCleanNumbersLindqvistTermsRatioAndAngles) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_printout";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path scen = dir / "s.toml";
     std::ofstream(scen) << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
                         << "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 25\n[simulation]\ndt = 0.01\n"
@@ -922,7 +870,6 @@ TEST(CliNaval, StraightRunPrintsCleanNumbersLindqvistTermsRatioAndAngles) {
          {"x [m] (north: the initial heading)", "y [m] (east", "class=\"scale-bar\"", "class=\"ice-edge\"",
           "initial ice edge, running 90.0 deg / 270.0 deg (across the initial heading 0.0 deg)"})
         EXPECT_NE(svg.find(k), std::string::npos) << k;
-    fs::remove_all(dir);
 }
 
 // An ice field run: the console and summary.json say that the ice line and the Lindqvist
@@ -930,9 +877,7 @@ TEST(CliNaval, StraightRunPrintsCleanNumbersLindqvistTermsRatioAndAngles) {
 // width, and a channel file with the t_s and step it records); doubtful input (an ice edge behind
 // the ship, a default window counted from t = 0) is a warning on stderr and in summary.json.
 TEST(CliNaval, IceFieldRunsEchoTheirSourcesAndWarn) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_ice_field";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const std::string head = "[ship]\nhull = \"" + ihi::test::source_path("hulls/terry_fox_model.toml") +
                              "\"\n[manoeuvre]\ntype = \"straight\"\nspeed = 0.3\nduration = 20\n[simulation]\ndt = 0.05\n"
                              "[options]\nsegments_per_side = 30\n";
@@ -974,7 +919,6 @@ TEST(CliNaval, IceFieldRunsEchoTheirSourcesAndWarn) {
     EXPECT_FALSE(p.contains("warning_notes"));
     EXPECT_FALSE(p["warnings"].contains("ice_edge_not_ahead"));
     EXPECT_EQ(p["cross_check"]["lindqvist_1989"]["note"].get<std::string>().find("background"), std::string::npos);
-    fs::remove_all(dir);
 }
 
 namespace {
@@ -1029,9 +973,7 @@ TEST(CliNaval, ChannelSvgDrawsTheChannelsOwnEdgesInsideTheView) {
     // A run whose initial open water is turned 20 deg against the axes and reaches out of the view:
     // every drawn edge of the channel, where it is visible, lies on an edge of channel.json's rings
     // (a vertex moved onto the view's border would turn the edges through it).
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_channel_clip";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     std::ofstream(dir / "s.toml")
         << "[ship]\nhull = \"" << ihi::test::source_path("hulls/terry_fox_model.toml")
         << "\"\n[ice]\nthickness = 0.04\nflexural_strength = 31.5e3\n[manoeuvre]\ntype = \"constant_radius\"\n"
@@ -1096,13 +1038,10 @@ TEST(CliNaval, ChannelSvgDrawsTheChannelsOwnEdgesInsideTheView) {
         }
     EXPECT_GT(visible, 10);
     EXPECT_EQ(off, 0) << "drawn channel edges off the channel's own edges inside the view";
-    fs::remove_all(dir);
 }
 
 TEST(CliFree, ImoCriteriaNotReachedAndNotApplicable) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_imo";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     // Open water, stopped after 20 s: the KVLCC2 has not turned 90 deg yet -> not reached, pass null.
     std::ofstream(dir / "short.toml")
         << "[ship]\nhull = \"" << ihi::test::source_path("hulls/kvlcc2_l7.toml") << "\"\ndynamics = \""
@@ -1134,7 +1073,6 @@ TEST(CliFree, ImoCriteriaNotReachedAndNotApplicable) {
     EXPECT_NE(j.find("\"status\": \"not applicable\""), std::string::npos) << j;
     EXPECT_NE(j.find("\"pass\": null"), std::string::npos) << j;
     EXPECT_EQ(j.find("\"pass\": false"), std::string::npos) << j;
-    fs::remove_all(dir);
 }
 
 TEST(Cli, BenchSetTakesModelOptionsOnlyAndNamesABadOne) {
@@ -1159,8 +1097,7 @@ TEST(Cli, BenchSegmentSweepReportsEveryCountWithItsUpdateDistance) {
     // `ihi bench --only sweep`: the R = 10 m turn at 30 ... 480 segments per side, median and
     // p99 step cost and their ratio per doubling, in the table and the JSON. Costs are reported,
     // never asserted; the structure and the update distances are.
-    const fs::path json = fs::temp_directory_path() / "ihi_cli_bench_sweep.json";
-    fs::remove(json);
+    const fs::path json = ihi::test::test_dir() / "ihi_cli_bench_sweep.json";
     // --set reaches the model options (a cusp-cycle option: no effect on the default process) and
     // is echoed in the header and the JSON.
     const result r = run("bench --quick --only sweep --hull " + ihi::test::source_path("hulls/terry_fox_model.toml") +
@@ -1192,7 +1129,6 @@ TEST(Cli, BenchSegmentSweepReportsEveryCountWithItsUpdateDistance) {
         }
         EXPECT_LT(p["mean_Y_N"].get<double>(), 0.0) << "a starboard turn pushes the hull to port";
     }
-    fs::remove(json);
 }
 
 namespace {
@@ -1239,9 +1175,7 @@ double seeded_normal(std::uint64_t i) {
 }  // namespace
 
 TEST(CliCalibrate, RecoversKnownFactorsFromIhisOwnResistanceWithinTheStatedStandardError) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_calibrate";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path mx = write_calibration_matrix(dir);
     // The module means at factor 1: total X = kb B + kc C + S exactly (prescribed motion: the
     // channel does not depend on the loads; docs/calibration.md §1).
@@ -1341,7 +1275,6 @@ TEST(CliCalibrate, RecoversKnownFactorsFromIhisOwnResistanceWithinTheStatedStand
                             {"options.clearing_factor", ihi::toml_number(j2["factors"][1]["value"].get<double>())}});
     EXPECT_EQ(ihi::predicted_value(ihi::run_scenario(s020), "X"), fitted_v020);
     EXPECT_NE(summary.dump().find("\"total\""), std::string::npos);
-    fs::remove_all(dir);
 }
 
 TEST(CliCalibrate, PreSawnTwinsSeparateBreakingFromBuoyancy) {
@@ -1349,9 +1282,7 @@ TEST(CliCalibrate, PreSawnTwinsSeparateBreakingFromBuoyancy) {
     // buoyancy factors are nearly indistinguishable from level runs alone (docs/calibration.md). A
     // pre-sawn twin of each run (docs/model.md §3.11) has zero breaking and the level run's clearing
     // and buoyancy, X_ps = kc C + ks S, so with the twins all three factors are identifiable.
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_calibrate_presawn";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path mx = write_calibration_matrix(dir);
     std::vector<std::string> ids;
     for (int i = 2; i <= 7; ++i) {
@@ -1391,13 +1322,10 @@ TEST(CliCalibrate, PreSawnTwinsSeparateBreakingFromBuoyancy) {
     for (const auto& row : j["residuals"]) presawn_rows += row["ice"] == "pre_sawn";
     EXPECT_EQ(presawn_rows, 6);
     EXPECT_NE(slurp(dir / "out" / "calibration.md").find("| pre_sawn |"), std::string::npos);
-    fs::remove_all(dir);
 }
 
 TEST(CliCalibrate, RefusesTooFewCasesAndUnknownFactorsAndReportsABound) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_cli_calibrate_bad";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = ihi::test::test_dir();
     const fs::path mx = write_calibration_matrix(dir);
     const fs::path meas = dir / "m.csv";
     std::ofstream(meas) << "case_id,quantity,value,unit,uncertainty,source,tolerance_pct\n"
@@ -1458,5 +1386,4 @@ TEST(CliCalibrate, RefusesTooFewCasesAndUnknownFactorsAndReportsABound) {
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_EQ(r.output, "ihi: --options: " + (dir / "bad.toml").string() +
                             ":3:19: options.clearing_factor: -3 is out of range (allowed: [0, 100])\n");
-    fs::remove_all(dir);
 }

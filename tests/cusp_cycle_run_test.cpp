@@ -176,6 +176,7 @@ TEST(CuspCycleRun, FroudeScalingHoldsForTheCuspCycle) {
     scenario f = m;
     f.model.hull = load_hull(test::source_path("hulls/terry_fox_full.toml"));
     f.model.ice.preset = ice_preset::model_ice;
+    f.model.ice.water_density = 1000.0;  // the model's tank water (Froude scaling keeps densities)
     f.model.ice.thickness *= lam;
     f.model.ice.flexural_strength *= lam;
     f.model.dt *= sl;

@@ -10,22 +10,13 @@
 using namespace ihi;
 namespace fs = std::filesystem;
 
-namespace {
-fs::path temp_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("ihi_hull_import_run_" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-}  // namespace
-
 TEST(HullImportRun, RoundTripGivesTheStraightAheadResistanceWithinTwoPercent) {
     // export-mesh of the Terry Fox-like hull, imported at the model draught, gives the generated
     // model's straight-ahead ice resistance (mean X over the steady window) within 2 %, by either
     // route to the 1:21.8 model: (a) a mesh at model scale that says so (--source-scale-ratio),
     // (b) the full-scale mesh scaled down (--scale-ratio). Both write scale_ratio 21.8, so the run
     // takes the same (model-ice) defaults as the generated hull.
-    const fs::path dir = temp_dir("x");
+    const fs::path dir = test::test_dir("x");
     const double lambda = 21.8;
     hull_params p = load_hull_params(test::source_path("hulls/terry_fox.params.toml"));
     const scenario ref = test::straight_scenario(0.3, 40.0, 20.0);

@@ -19,13 +19,6 @@ namespace {
 
 using pt = std::array<double, 3>;
 
-fs::path temp_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("ihi_hull_import_" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
-
 // Writes polygons as OFF (any polygon size; CGAL triangulates them).
 std::string write_off(const fs::path& path, const std::vector<pt>& v, const std::vector<std::vector<std::size_t>>& f) {
     std::ofstream o(path);
@@ -126,7 +119,7 @@ void expect_same_waterline(const hull_def& got, const hull_def& ref, double pos_
 TEST(HullImport, BoxBargeIsExact) {
     // Box L 10 x B 2 x D 2 m at T = 1 m: V = L B T = 20 m^3, centre of buoyancy at mid-length
     // (x = 5 m in the source) and T/2 below the water plane, waterplane L B = 20 m^2, psi = 90 deg.
-    const fs::path dir = temp_dir("box");
+    const fs::path dir = test::test_dir("box");
     const hull_import_result r = import_hull_mesh(box_file(dir), at(1.0));
     EXPECT_NEAR(r.volume, 20.0, 1e-9);
     EXPECT_NEAR(r.hull.mass, 20000.0, 1e-6);
@@ -154,7 +147,7 @@ TEST(HullImport, TrimByTheSternMovesTheWaterlineAsByHand) {
     // frame its length is L / cos(theta). Centre of buoyancy in the box: x_B = 5 - tan(theta) L^2 /
     // (12 T), z_B = T/2 + tan^2(theta) L^2 / (24 T); rotated bow up about P_ref, the level x is
     // 5 + (x_B - 5) cos(theta) - (z_B - T) sin(theta).
-    const fs::path dir = temp_dir("trim");
+    const fs::path dir = test::test_dir("trim");
     const double th = units::deg_to_rad(2.0), L = 10, T = 1;
     hull_import_options o = at(T);
     o.trim = th;
@@ -196,7 +189,7 @@ TEST(HullImport, WedgeBowBargeHasTheStemAndEntranceAngles) {
     }
     const std::vector<std::vector<std::size_t>> f = {{0, 4, 3, 2, 1}, {5, 6, 7, 8, 9}, {0, 1, 6, 5}, {1, 2, 7, 6},
                                                      {2, 3, 8, 7},    {3, 4, 9, 8},    {4, 0, 5, 9}};
-    const fs::path dir = temp_dir("wedge");
+    const fs::path dir = test::test_dir("wedge");
     const hull_import_result r = import_hull_mesh(write_off(dir / "wedge.off", v, f), at(T));
     const double c = (B / 2) / std::tan(al);
     const double V = T * (B * xs - (B / 2) * (B / 2) / std::tan(al)) - B * T * T / (2 * std::tan(ph));
@@ -234,7 +227,7 @@ TEST(HullImport, CylinderSidedHullFromObj) {
     // The side's normal at the waterline is at asin(d/R) = 30 deg from the horizontal, so psi = 60 deg.
     const double R = 1, zc = 1, L = 10, T = 1.5, d = T - zc;
     const int n = 720;
-    const fs::path dir = temp_dir("cyl");
+    const fs::path dir = test::test_dir("cyl");
     const fs::path file = dir / "cylinder.obj";
     {
         std::ofstream o(file);
@@ -278,7 +271,7 @@ TEST(HullImport, CylinderSidedHullFromObj) {
 }
 
 TEST(HullImport, OpenAboveTheWaterlineIsAccepted) {
-    const fs::path dir = temp_dir("open_deck");
+    const fs::path dir = test::test_dir("open_deck");
     const hull_import_result r = import_hull_mesh(box_file(dir, 10, 2, 2, {1}), at(1.0));
     EXPECT_NEAR(r.volume, 20.0, 1e-9);
 }
@@ -291,7 +284,7 @@ void expect_has(const std::string& msg, const std::string& part) {
 }  // namespace
 
 TEST(HullImportBadGeometry, OpenBelowTheWaterline) {
-    const fs::path dir = temp_dir("bad_open");
+    const fs::path dir = test::test_dir("bad_open");
     const std::string m = import_error(box_file(dir, 10, 2, 2, {0}), at(1.0));  // the bottom face missing
     expect_has(m, "box.off: the mesh is not watertight below the waterline");
     expect_has(m, "4 open (boundary) edge(s)");  // the bottom's four edges
@@ -299,7 +292,7 @@ TEST(HullImportBadGeometry, OpenBelowTheWaterline) {
 
 TEST(HullImportBadGeometry, NonManifold) {
     // A fin on the bottom edge makes three faces share it.
-    const fs::path dir = temp_dir("bad_fin");
+    const fs::path dir = test::test_dir("bad_fin");
     std::vector<pt> v;
     std::vector<std::vector<std::size_t>> f;
     add_box(v, f, 10, 2, 2);
@@ -310,7 +303,7 @@ TEST(HullImportBadGeometry, NonManifold) {
 
 TEST(HullImportBadGeometry, SelfIntersecting) {
     // A second box through the first.
-    const fs::path dir = temp_dir("bad_cross");
+    const fs::path dir = test::test_dir("bad_cross");
     std::vector<pt> v;
     std::vector<std::vector<std::size_t>> f;
     add_box(v, f, 10, 2, 2);
@@ -320,7 +313,7 @@ TEST(HullImportBadGeometry, SelfIntersecting) {
 
 TEST(HullImportBadGeometry, DegenerateFace) {
     // A zero-area triangle on the bottom edge (its third corner on that edge).
-    const fs::path dir = temp_dir("bad_degenerate");
+    const fs::path dir = test::test_dir("bad_degenerate");
     std::vector<pt> v;
     std::vector<std::vector<std::size_t>> f;
     add_box(v, f, 10, 2, 2);
@@ -332,14 +325,14 @@ TEST(HullImportBadGeometry, DegenerateFace) {
 }
 
 TEST(HullImportBadGeometry, WaterPlaneMissesTheHull) {
-    const fs::path dir = temp_dir("bad_dry");
+    const fs::path dir = test::test_dir("bad_dry");
     const std::string m = import_error(box_file(dir), at(3.0));  // D = 2 m, T = 3 m
     expect_has(m, "box.off: the water plane at draught 3 m does not cut the mesh");
     expect_has(m, "spans 2 m");
 }
 
 TEST(HullImportBadGeometry, CatamaranHasTwoWaterlineLoops) {
-    const fs::path dir = temp_dir("bad_cat");
+    const fs::path dir = test::test_dir("bad_cat");
     std::vector<pt> v;
     std::vector<std::vector<std::size_t>> f;
     add_box(v, f, 10, 1, 2, 0, -3);
@@ -351,15 +344,61 @@ TEST(HullImportBadGeometry, CatamaranHasTwoWaterlineLoops) {
 
 TEST(HullImportBadGeometry, MillimetresReadAsMetres) {
     // A 4 km "model" (a 4 m barge in millimetres): an error with the length read.
-    const fs::path dir = temp_dir("bad_units");
+    const fs::path dir = test::test_dir("bad_units");
     const std::string m = import_error(box_file(dir, 4000, 800, 800), at(300));
     expect_has(m, "box.off: the waterline is 4000 m long as read");
     expect_has(m, "millimetres");
 }
 
+TEST(HullImport, UnitsConvertAMillimetreMeshToMetres) {
+    // The 10 x 2 x 2 m box written in millimetres (10000 x 2000 x 2000) with units = "mm" is the
+    // box in metres: the same volume (20 m^3 at T = 1 m), length, beam and nodes. Inches: a box of
+    // 100 x 20 x 20 in is 2.54 x 0.508 x 0.508 m, V = 2.54 x 0.508 x 0.254 = 0.32774 m^3 at T = 0.254 m.
+    const fs::path dir = test::test_dir("units");
+    const hull_import_result m = import_hull_mesh(box_file(dir), at(1.0));
+    hull_import_options o = at(1.0);
+    o.units = "mm";
+    const hull_import_result mm = import_hull_mesh(box_file(test::test_dir("units_mm"), 10000, 2000, 2000), o);
+    EXPECT_NEAR(mm.volume, 20.0, 1e-9);
+    EXPECT_NEAR(mm.hull.length, m.hull.length, 1e-12);
+    EXPECT_NEAR(mm.hull.beam, m.hull.beam, 1e-12);
+    EXPECT_DOUBLE_EQ(mm.hull.scale, 1.0);
+    ASSERT_EQ(mm.hull.starboard.size(), m.hull.starboard.size());
+    for (std::size_t i = 0; i < m.hull.starboard.size(); ++i)
+        EXPECT_NEAR(mm.hull.starboard[i].x, m.hull.starboard[i].x, 1e-9);
+    EXPECT_EQ(mm.hull.source.units, "mm");
+    EXPECT_NE(mm.hull.provenance.find("source in mm"), std::string::npos);
+    o = at(0.254);
+    o.units = "in";
+    const hull_import_result in = import_hull_mesh(box_file(test::test_dir("units_in"), 100, 20, 20), o);
+    EXPECT_NEAR(in.volume, 2.54 * 0.508 * 0.254, 1e-12);
+    EXPECT_NEAR(in.hull.length, 2.54, 1e-12);
+    o.units = "furlong";
+    expect_has(import_error(box_file(dir), o), "--units: 'furlong' (allowed: m, mm, cm, in, ft)");
+}
+
+TEST(HullImportBadGeometry, ScaleRatioIsNoUnitConversion) {
+    // A 4 m barge in millimetres (4000 "m" read) with --scale-ratio 1000 would be a 4 m *model*
+    // with model ice and tank water: refused, saying why and pointing at --units.
+    const fs::path dir = test::test_dir("scale_not_units");
+    hull_import_options o = at(300);
+    o.scale_ratio = 1000;
+    std::string m = import_error(box_file(dir, 4000, 800, 800), o);
+    expect_has(m, "--scale-ratio: 1000: the waterline is 4000 m long as read in m (longer than any ship, 400 m)");
+    expect_has(m, "--units");
+    // A model shorter than 0.3 m: a 100 m ship at 1:500 is 0.2 m long.
+    o = at(5.0);
+    o.scale_ratio = 500;
+    m = import_error(box_file(dir, 100, 20, 10), o);
+    expect_has(m, "--scale-ratio: 500: the model would be 0.2 m long, shorter than any tank model (0.3 m)");
+    // A 100 m ship at 1:50 (2 m) is fine.
+    o.scale_ratio = 50;
+    EXPECT_NEAR(import_hull_mesh(box_file(dir, 100, 20, 10), o).hull.length, 2.0, 1e-12);
+}
+
 TEST(HullImportBadGeometry, SuspiciousLengthIsAWarning) {
     // A 0.2 m box (a model in decimetres?) imports, with a warning that names the length read.
-    const fs::path dir = temp_dir("warn_units");
+    const fs::path dir = test::test_dir("warn_units");
     const hull_import_result r = import_hull_mesh(box_file(dir, 0.2, 0.05, 0.05), at(0.02));
     ASSERT_EQ(r.warnings.size(), 1u);
     expect_has(r.warnings[0], "the waterline is 0.2 m long as read");
@@ -367,14 +406,14 @@ TEST(HullImportBadGeometry, SuspiciousLengthIsAWarning) {
 }
 
 TEST(HullImportBadGeometry, UnknownFormat) {
-    const fs::path dir = temp_dir("bad_format");
+    const fs::path dir = test::test_dir("bad_format");
     std::ofstream(dir / "hull.igs") << "x";
     expect_has(import_error((dir / "hull.igs").string(), at(1.0)),
                "hull.igs: unknown mesh format '.igs' (allowed: .stl, .obj, .off, .ply)");
 }
 
 TEST(HullImport, StlAsciiAndBinaryReadTheSame) {
-    const fs::path dir = temp_dir("stl");
+    const fs::path dir = test::test_dir("stl");
     hull_params p = load_hull_params(test::source_path("hulls/terry_fox.params.toml"));
     p.scale = 1 / 21.8;
     const tri_surface s = parametric_hull_surface(p, 60, 6);
@@ -404,7 +443,7 @@ TEST(HullImport, StlAsciiAndBinaryReadTheSame) {
 TEST(HullImport, ExportMeshRoundTripReproducesTheGeneratedHull) {
     // export-mesh of the parametric hull, imported at its draught, gives back the generated
     // waterline: node positions within 0.5 % of L and psi within 1 deg (full and model scale).
-    const fs::path dir = temp_dir("roundtrip");
+    const fs::path dir = test::test_dir("roundtrip");
     hull_params p = load_hull_params(test::source_path("hulls/terry_fox.params.toml"));
     for (const double lambda : {1.0, 21.8}) {
         p.scale = 1.0 / lambda;
@@ -428,7 +467,7 @@ TEST(HullImport, OffsetsTableRoundTrip) {
     const hull_params p = load_hull_params(test::source_path("hulls/terry_fox.params.toml"));
     const detail::parametric_shape shape(p);
     const double T = p.draught;
-    const fs::path dir = temp_dir("offsets");
+    const fs::path dir = test::test_dir("offsets");
     const fs::path csv = dir / "tf_offsets.csv";
     {
         std::ofstream o(csv);
@@ -484,7 +523,7 @@ TEST(HullImport, OffsetsTableRoundTrip) {
 
 namespace {
 std::string offsets_error(const std::string& name, const std::string& text) {
-    const fs::path dir = temp_dir("bad_offsets");
+    const fs::path dir = test::test_dir("bad_offsets");
     std::ofstream(dir / name) << text;
     try {
         offsets_surface((dir / name).string());
@@ -519,7 +558,7 @@ TEST(HullImportBadOffsets, UnknownHeader) {
 }
 
 TEST(HullImport, ImportedHullFileKeepsItsSource) {
-    const fs::path dir = temp_dir("save");
+    const fs::path dir = test::test_dir("save");
     hull_import_result r = import_hull_mesh(box_file(dir), at(1.0));
     r.hull.source.file = "box.off";
     save_hull(r.hull, (dir / "box.toml").string(), "test", r.lcg);
@@ -533,7 +572,7 @@ TEST(HullImport, ImportedHullFileKeepsItsSource) {
 
 TEST(HullImport, Sha256OfKnownText) {
     // FIPS 180-4 example: SHA-256("abc").
-    const fs::path dir = temp_dir("sha");
+    const fs::path dir = test::test_dir("sha");
     std::ofstream(dir / "abc.txt", std::ios::binary) << "abc";
     EXPECT_EQ(file_sha256((dir / "abc.txt").string()),
               "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
@@ -548,7 +587,7 @@ TEST(HullImport, HeelToStarboardAsByHand) {
     // more than the wedge moves B to starboard. The vertical sides lean by phi (psi 85 deg), the
     // waterline beam is B / cos(phi), the ends stay vertical. The corner node at the fore end of a
     // side takes the stretch before it (the stem's end face, 90 deg); the aft corner the side's.
-    const fs::path dir = temp_dir("heel");
+    const fs::path dir = test::test_dir("heel");
     const double ph = units::deg_to_rad(5.0), B = 2, T = 1;
     hull_import_options o = at(T);
     o.heel = ph;

@@ -95,7 +95,7 @@ TEST(Hull, ModelSegmentsFormACounterClockwiseSymmetricWaterline) {
 
 TEST(Hull, SaveAndLoadRoundTrip) {
     const hull_def h = load_hull(test::source_path("hulls/terry_fox_model.toml"));
-    const std::string p = (fs::temp_directory_path() / "ihi_hull_roundtrip.toml").string();
+    const std::string p = (test::test_dir() / "ihi_hull_roundtrip.toml").string();
     save_hull(h, p, "round trip");
     const hull_def g = load_hull(p);
     EXPECT_EQ(g.starboard.size(), h.starboard.size());

@@ -28,20 +28,8 @@ void expect_close(const run_result& a, const run_result& b, double rel, const ch
     EXPECT_NEAR(a.total.N.mean, b.total.N.mean, rel * std::max(std::abs(a.total.N.mean), 1e-3 * scale)) << what;
 }
 
-std::string write_temp(const std::string& name, const std::string& text) {
-    const fs::path p = fs::temp_directory_path() / name;
-    std::ofstream(p) << text;
-    return p.string();
-}
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
+using test::message_of;
+using test::write_temp;
 
 }  // namespace
 
@@ -218,8 +206,7 @@ TEST(IceDrift, ScenarioFilesOfTheValidationFolder) {
 // Existing channels (docs/model.md §2.5): open water from t = 0.
 TEST(ExistingChannel, FollowingAPreviousRunsChannelBreaksNothingUntilItsEnd) {
     const scenario first = test::straight_scenario(0.3, 24.0, 12.0);
-    const fs::path dir = fs::temp_directory_path() / "ihi_first_ship";
-    fs::remove_all(dir);
+    const fs::path dir = test::test_dir() / "ihi_first_ship";
     const run_result a = run_scenario_to_directory(first, dir.string());
     scenario second = first;
     second.duration = 30.0;  // and on, 1.8 m into intact ice beyond the old channel
@@ -242,7 +229,6 @@ TEST(ExistingChannel, FollowingAPreviousRunsChannelBreaksNothingUntilItsEnd) {
     }
     EXPECT_GT(zero, 2300u);
     EXPECT_GT(after, 0u);
-    fs::remove_all(dir);
 }
 
 // A channel saved at any step (save_channel_file): ship A runs to step 1500 (t = 15 s) and saves
@@ -258,10 +244,10 @@ TEST(ExistingChannel, AChannelSavedAtAnyStepIsFollowedWithoutLoadsAndReadBack) {
     const auto m = make_model(s.model);
     simulation a(m, s.manoeuvre);
     for (int k = 0; k < 1500; ++k) a.step();
-    const std::string path = (fs::temp_directory_path() / "ihi_saved_channel_k1500.json").string();
+    const std::string path = (test::test_dir() / "ihi_saved_channel_k1500.json").string();
     save_channel_file(a, path);
     // No temporary file is left beside it (PATH.incomplete-PID-N).
-    for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+    for (const auto& e : fs::directory_iterator(test::test_dir()))
         EXPECT_EQ(e.path().filename().string().rfind("ihi_saved_channel_k1500.json.incomplete", 0), std::string::npos);
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -307,9 +293,8 @@ TEST(ExistingChannel, AChannelSavedAtAnyStepIsFollowedWithoutLoadsAndReadBack) {
     EXPECT_GT(zero, 1400u);
     EXPECT_GT(after, 300u);
     // An unwritable path: an io_error naming it, and nothing left behind.
-    const std::string bad = (fs::temp_directory_path() / "ihi_no_such_dir" / "c.json").string();
+    const std::string bad = (test::test_dir() / "no_such_dir" / "c.json").string();
     EXPECT_NE(message_of([&] { save_channel_file(a, bad); }).find(bad), std::string::npos);
-    fs::remove(path);
 }
 
 TEST(ExistingChannel, AShipInAChannelWiderThanItsBeamBreaksNothingAndBreaksAgainBeyondIt) {
@@ -826,7 +811,7 @@ TEST(IceGrid, BadGridFilesNameFileLineAndColumn) {
         return message_of([&] { load_ice_grid(p, ice_def{}); });
     };
     EXPECT_EQ(message(good), "(no error)");
-    const std::string f = (fs::temp_directory_path() / "ice_grid_test.csv").string();
+    const std::string f = (test::test_dir() / "ice_grid_test.csv").string();
     EXPECT_NE(message("x_m,y_m,thickness_m\n0,0,0.03\n1,0,0.03\n2,0,0.03\n0,2,0.04\n1,2,0.04\n")
                   .find(f + ": columns 1-2 (x_m, y_m): no row for the node (2, 2) of the 3 x 2 grid: a hole"),
               std::string::npos);
@@ -967,7 +952,7 @@ TEST(RandomIceField, StdZeroIsUniformIceAndTheSeedFixesTheBytes) {
     scenario r = uniform;
     r.model.ice_random = random_field(0.0, 0.006, 2.0, 11, -10.0, 20.0, -8.0, 8.0);
     r.model.ice_random.flexural_strength = {0.0, 4000.0, 2.0};
-    const fs::path d = fs::temp_directory_path();
+    const fs::path d = test::test_dir();
     run_scenario_to_directory(r, (d / "random_a").string());
     run_scenario_to_directory(r, (d / "random_b").string());
     scenario other = r;
@@ -990,7 +975,7 @@ TEST(IceGrid, TimeseriesAndSummaryReportTheIceAtTheBowAndTheIceMet) {
     s.model.ice.thickness = 0.020;
     s.model.ice_grid = uniform_grid(s.model.ice, 0.0, -25.0, 20.0, 50.0, 2, 2, ice_interpolation::nearest);
     s.model.ice_grid.nodes[1].thickness = s.model.ice_grid.nodes[3].thickness = 0.040;
-    const fs::path dir = fs::temp_directory_path() / "grid_bow";
+    const fs::path dir = test::test_dir() / "grid_bow";
     const run_result r = run_scenario_to_directory(s, dir.string());
     std::ifstream ts(dir / "timeseries.csv");
     std::string line;
@@ -1024,7 +1009,7 @@ TEST(IceGrid, TimeseriesAndSummaryReportTheIceAtTheBowAndTheIceMet) {
     const std::string summary((std::istreambuf_iterator<char>(sj)), {});
     EXPECT_NE(summary.find("\"ice_met\""), std::string::npos);
     EXPECT_NE(summary.find("\"interpolation\": \"nearest\""), std::string::npos);
-    const fs::path udir = fs::temp_directory_path() / "uniform_no_bow";
+    const fs::path udir = test::test_dir() / "uniform_no_bow";
     run_scenario_to_directory(test::straight_scenario(0.3, 4.0, 2.0), udir.string());
     const std::string u = read_bytes(udir / "timeseries.csv"), us = read_bytes(udir / "summary.json");
     EXPECT_EQ(u.find("bow_ice"), std::string::npos);

@@ -22,14 +22,7 @@ scenario presawn(scenario s, double piece_length = 0.0) {
     return s;
 }
 
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
+using test::message_of;
 
 }  // namespace
 
@@ -119,8 +112,7 @@ TEST(PreSawn, TheCuspCycleAndBadInputAreRefused) {
 }
 
 TEST(PreSawn, ScenarioKeysAndTheirErrors) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_presawn_keys";
-    fs::create_directories(dir);
+    const fs::path dir = test::test_dir();
     const std::string hull = test::source_path("hulls/terry_fox_model.toml");
     auto write = [&](const std::string& ice) {
         const fs::path p = dir / "s.toml";
@@ -137,7 +129,6 @@ TEST(PreSawn, ScenarioKeysAndTheirErrors) {
     EXPECT_NE(level.find("condition = \"pre_sawn\" only"), std::string::npos) << level;
     const std::string bad = message_of([&] { load_scenario(write("condition = \"sawn\"")); });
     EXPECT_NE(bad.find("pre_sawn"), std::string::npos) << bad;
-    fs::remove_all(dir);
 }
 
 // Broken ice in an old channel (docs/model.md §2.5, old_channel = "brash"): a second ship on the
@@ -147,8 +138,7 @@ TEST(PreSawn, ScenarioKeysAndTheirErrors) {
 // end the bow breaks intact ice again at the level straight-ahead load.
 TEST(OldChannel, BrashIceGivesClearingAndBuoyancyOnlyUntilTheShipLeavesIt) {
     const scenario first = test::straight_scenario(0.3, 24.0, 12.0);
-    const fs::path dir = fs::temp_directory_path() / "ihi_brash_first_ship";
-    fs::remove_all(dir);
+    const fs::path dir = test::test_dir() / "ihi_brash_first_ship";
     const run_result a = run_scenario_to_directory(first, dir.string());
     scenario second = first;
     second.duration = 30.0;
@@ -173,7 +163,6 @@ TEST(OldChannel, BrashIceGivesClearingAndBuoyancyOnlyUntilTheShipLeavesIt) {
     }
     EXPECT_GT(inside, 2000u);
     EXPECT_GT(after, 0u);
-    fs::remove_all(dir);
 }
 
 // The escort case of validation/ice_field/: a 1.5-beam old channel full of brash is wider than the

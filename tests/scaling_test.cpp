@@ -20,6 +20,9 @@ scenario full_scale(scenario f, double lam) {
     const double sl = std::sqrt(lam);
     f.model.hull = load_hull(test::source_path("hulls/terry_fox_full.toml"));
     f.model.ice.preset = ice_preset::model_ice;
+    // Froude scaling keeps the densities: the full-scale hull's default water (sea water 1025) is
+    // replaced by the model's tank water.
+    f.model.ice.water_density = 1000.0;
     f.model.ice.thickness *= lam;
     f.model.ice.flexural_strength *= lam;
     f.model.options.breaking_length_speed_coeff /= sl;
@@ -138,6 +141,7 @@ TEST(IcePreset, ChosenFromTheHullScaleAndExplicitWhenSet) {
     EXPECT_DOUBLE_EQ(mm->ice().elastic_modulus, 2000.0 * 31.5e3);
     EXPECT_DOUBLE_EQ(mm->ice().crushing_strength, 2.5 * 31.5e3);
     EXPECT_DOUBLE_EQ(mm->ice().friction, 0.01);
+    EXPECT_DOUBLE_EQ(mm->ice().water_density, 1000.0);  // tank water at model scale
     scenario f = m;
     f.model.hull = load_hull(test::source_path("hulls/terry_fox_full.toml"));
     const auto fm = make_model(f.model);
@@ -146,6 +150,7 @@ TEST(IcePreset, ChosenFromTheHullScaleAndExplicitWhenSet) {
     EXPECT_DOUBLE_EQ(fm->ice().elastic_modulus, 5e9);
     EXPECT_DOUBLE_EQ(fm->ice().crushing_strength, 3e6);
     EXPECT_DOUBLE_EQ(fm->ice().friction, 0.1);
+    EXPECT_DOUBLE_EQ(fm->ice().water_density, 1025.0);  // sea water at full scale (unless set)
     // Set by hand, a value wins over the preset; the preset wins over the scale.
     f.model.ice.preset = ice_preset::model_ice;
     f.model.ice.friction = 0.05;

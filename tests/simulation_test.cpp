@@ -309,8 +309,7 @@ TEST(TestSupport, FirstDifferenceNamesTheByteAndTheLine) {
 
 TEST(Simulation, SameScenarioTwiceGivesByteIdenticalOutputs) {
     const scenario s = test::straight_scenario(0.3, 30.0, 15.0);
-    const fs::path base = fs::temp_directory_path() / "ihi_determinism";
-    fs::remove_all(base);
+    const fs::path base = test::test_dir("ihi_determinism");
     run_scenario_to_directory(s, (base / "a").string());
     run_scenario_to_directory(s, (base / "b").string());
     for (const char* f : {"timeseries.csv", "waterline_loads.csv", "channel.json", "channel.svg"}) {
@@ -332,7 +331,6 @@ TEST(Simulation, SameScenarioTwiceGivesByteIdenticalOutputs) {
         ++entries;
     }
     EXPECT_EQ(entries, 2);
-    fs::remove_all(base);
 }
 
 TEST(Simulation, SweepOnTwoThreadsEqualsSerialRuns) {
@@ -358,8 +356,7 @@ TEST(Simulation, OutputsAreByteIdenticalAcrossThreadCounts) {
     // Two scenarios written serially, then the same two written concurrently from two threads.
     std::vector<scenario> runs{test::straight_scenario(0.3, 15.0, 8.0), test::straight_scenario(0.3, 15.0, 8.0)};
     runs[1].manoeuvre = make_constant_radius(0.3, 10.0, 0.1, turn_direction::port);
-    const fs::path base = fs::temp_directory_path() / "ihi_threads";
-    fs::remove_all(base);
+    const fs::path base = test::test_dir("ihi_threads");
     for (std::size_t i = 0; i < runs.size(); ++i) run_scenario_to_directory(runs[i], (base / ("serial" + std::to_string(i))).string());
     std::vector<std::thread> pool;
     for (std::size_t i = 0; i < runs.size(); ++i)
@@ -371,7 +368,6 @@ TEST(Simulation, OutputsAreByteIdenticalAcrossThreadCounts) {
             EXPECT_FALSE(a.empty()) << f;
             EXPECT_TRUE(a == b) << i << " " << f << ": " << test::first_difference(a, b);
         }
-    fs::remove_all(base);
 }
 
 namespace {
@@ -576,8 +572,7 @@ TEST(Simulation, WarningsAreCountedReportedSavedAndRestored) {
 TEST(Simulation, SummaryReportsEveryWarningKind) {
     // summary.json "warnings": every kind by name, with the simulation's count (0 in a plain run).
     const scenario s = test::straight_scenario(0.3, 5.0, 1.0);
-    const fs::path dir = fs::temp_directory_path() / "ihi_warnings_summary";
-    fs::remove_all(dir);
+    const fs::path dir = test::test_dir() / "ihi_warnings_summary";
     run_scenario_to_directory(s, dir.string());
     const auto j = nlohmann::json::parse(slurp(dir / "summary.json"));
     ASSERT_TRUE(j.contains("warnings"));
@@ -587,7 +582,6 @@ TEST(Simulation, SummaryReportsEveryWarningKind) {
         ASSERT_TRUE(j["warnings"].contains(name)) << name;
         EXPECT_EQ(j["warnings"][name].get<std::int64_t>(), 0) << name;
     }
-    fs::remove_all(dir);
 }
 
 TEST(Simulation, ANeedleStemFloorsTheBottomSlopeOnce) {

@@ -2,6 +2,7 @@
 // at each test's start it clears the process-wide warning tally (libihi/src/warning_tally.hpp,
 // which every simulation on every thread adds to); at its end it fails the test for each
 // warning raised but not declared, and for each declared with expect_warning() but not raised.
+// Last, it removes the test's own folder (test_dir() of tests/support.hpp) unless the test failed.
 #include "warning_listener.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <array>
 #include <string>
 
+#include "support.hpp"
 #include "warning_tally.hpp"
 
 namespace ihi::test {
@@ -22,7 +24,7 @@ class warning_listener final : public testing::EmptyTestEventListener {
         declarations.fill(declared::no);
         detail::reset_warning_tally();
     }
-    void OnTestEnd(const testing::TestInfo&) override {
+    void OnTestEnd(const testing::TestInfo& info) override {
         const auto tally = detail::warning_tally();
         for (int i = 0; i < warning_kinds; ++i) {
             const auto w = static_cast<warning>(i);
@@ -34,6 +36,8 @@ class warning_listener final : public testing::EmptyTestEventListener {
             if (n == 0 && d == declared::expected)
                 ADD_FAILURE() << "the test expected warning " << to_string(w) << ", which no simulation raised";
         }
+        // After the checks above, whose failures count too.
+        end_test_dirs(info.result() != nullptr && info.result()->Failed());
     }
 };
 

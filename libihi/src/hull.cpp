@@ -7,6 +7,7 @@
 #include "geometry/channel.hpp"
 #include "ihi/error.hpp"
 #include "ihi/hull.hpp"
+#include "ihi/ice.hpp"
 #include "ihi/units.hpp"
 
 namespace ihi {
@@ -91,7 +92,7 @@ void validate_hull(const hull_def& h, const std::string& where) {
 
 namespace ihi {
 
-double default_water_density(const hull_def& hull) { return hull.scale < 1.0 ? 1000.0 : 1025.0; }
+double default_water_density(const hull_def& hull) { return water_density_for_scale(hull.scale); }
 
 hull_particulars hull_check(const hull_def& h, double rho, int segments_per_side) {
     hull_particulars p;

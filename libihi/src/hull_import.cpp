@@ -340,6 +340,7 @@ std::vector<hull_section> sections(const tri_surface& s, double x0, double x1, i
 }
 
 void check_options(const hull_import_options& o) {
+    (void)length_unit_m(o.units);
     auto range = [](const char* flag, double v, double lo, double hi, const char* unit) {
         if (!(v >= lo && v <= hi))
             bad(flag, fmt::format("{:g} is out of range (allowed: [{:g}, {:g}] {})", v, lo, hi, unit));
@@ -363,10 +364,22 @@ void check_options(const hull_import_options& o) {
 
 }  // namespace
 
+double length_unit_m(const std::string& units) {
+    if (units == "m") return 1.0;
+    if (units == "mm") return 0.001;
+    if (units == "cm") return 0.01;
+    if (units == "in") return 0.0254;
+    if (units == "ft") return 0.3048;
+    bad("--units", fmt::format("'{}' (allowed: m, mm, cm, in, ft)", units));
+}
+
 hull_import_result import_hull_surface(const tri_surface& source, const std::string& where,
                                        const hull_import_options& o, int body_plan_stations) {
     check_options(o);
     tri_surface s = source;
+    if (const double unit = length_unit_m(o.units); unit != 1.0)  // to metres, once, before anything else
+        for (auto& p : s.points)
+            for (double& c : p) c *= unit;
     geometry::check_and_orient(s, where);
     hull_import_result res;
     res.triangles = s.triangles.size();
@@ -451,16 +464,34 @@ hull_import_result import_hull_surface(const tri_surface& source, const std::str
         ly1 = std::max(ly1, p.y);
     }
     const double L_src = lx1 - lx0, k = 1.0 / o.scale_ratio;
+    // --scale-ratio makes a model (model ice, tank water) of a full-scale source; it is no unit
+    // conversion. A source longer than any ship, or a model shorter than any tank model, is
+    // almost always a mesh in other units scaled by mistake.
+    if (o.scale_ratio != 1.0 && L_src > 400.0)
+        bad("--scale-ratio",
+            fmt::format(
+                "{:g}: the waterline is {:.6g} m long as read in {} (longer than any ship, 400 m), so the mesh "
+                "is probably not in {}; --scale-ratio makes a 1:{:g} model with model ice and tank water, it "
+                "does not convert units (allowed: --units m|mm|cm|in|ft for the mesh's units, and --scale-ratio "
+                "only to make a model of a full-scale ship)",
+                o.scale_ratio, L_src, o.units, o.units, o.scale_ratio));
+    if (o.scale_ratio != 1.0 && L_src * k < 0.3)
+        bad("--scale-ratio",
+            fmt::format("{:g}: the model would be {:.4g} m long, shorter than any tank model (0.3 m) (allowed: a "
+                        "ratio that leaves 0.3 m or more; for a mesh that is not in metres give --units mm|cm|in|ft "
+                        "instead)",
+                        o.scale_ratio, L_src * k));
     if (L_src * k > 500.0)
         bad(where,
             fmt::format(
-                "the waterline is {:.6g} m long as read (the mesh is taken to be in metres): are its units millimetres "
-                "or inches? (allowed: up to 500 m; convert the mesh to metres)",
-                L_src * k));
+                "the waterline is {:.6g} m long as read (the mesh is taken to be in {}): are its units millimetres "
+                "or inches? (allowed: up to 500 m; give --units mm, cm, in or ft)",
+                L_src * k, o.units == "m" ? "metres" : o.units));
     if (L_src * k > 400.0 || L_src * k < 0.3)
         res.warnings.push_back(fmt::format(
-            "the waterline is {:.6g} m long as read (the mesh is taken to be in metres): check the mesh's units",
-            L_src * k));
+            "the waterline is {:.6g} m long as read (the mesh is taken to be in {}): check the mesh's units "
+            "(--units)",
+            L_src * k, o.units == "m" ? "metres" : o.units));
     // Split at the centre plane: stem = foremost crossing, stern = aftmost.
     const double tol = 1e-9 * L_src;
     std::vector<wl_point> aug;
@@ -581,10 +612,11 @@ hull_import_result finish_import(hull_import_result r, const std::string& path, 
     const std::string sha = file_sha256(path);
     r.hull.provenance = fmt::format(
         "imported by ihi {} from {} '{}' (sha256 {}) at draught {:g} m, trim {:g} deg, heel {:g} deg, "
-        "scale ratio {:g}{}, water {:g} kg/m^3",
+        "scale ratio {:g}{}, water {:g} kg/m^3{}",
         library_version(), kind == "mesh" ? "surface mesh" : "offsets table", file, sha, o.draught,
         units::rad_to_deg(o.trim), units::rad_to_deg(o.heel), o.scale_ratio,
-        o.source_scale_ratio != 1.0 ? fmt::format(" (source itself at 1:{:g})", o.source_scale_ratio) : "", o.density);
+        o.source_scale_ratio != 1.0 ? fmt::format(" (source itself at 1:{:g})", o.source_scale_ratio) : "", o.density,
+        o.units != "m" ? fmt::format(", source in {}", o.units) : "");
     r.hull.source.kind = kind;
     r.hull.source.file = path;
     r.hull.source.sha256 = sha;
@@ -594,6 +626,7 @@ hull_import_result finish_import(hull_import_result r, const std::string& path, 
     r.hull.source.scale_ratio = o.scale_ratio;
     r.hull.source.source_scale_ratio = o.source_scale_ratio;
     r.hull.source.band_height = r.band_height;
+    r.hull.source.units = o.units;
     return r;
 }
 

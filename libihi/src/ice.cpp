@@ -36,8 +36,11 @@ ice_preset preset_for_scale(double hull_scale) noexcept {
     return hull_scale < 0.999 ? ice_preset::model_ice : ice_preset::sea_ice;
 }
 
+double water_density_for_scale(double hull_scale) noexcept { return hull_scale < 1.0 ? 1000.0 : 1025.0; }
+
 ice_def complete_ice(ice_def ice, double hull_scale) {
     if (ice.preset == ice_preset::automatic) ice.preset = preset_for_scale(hull_scale);
+    if (ice.water_density == 0.0) ice.water_density = water_density_for_scale(hull_scale);
     // The Terry Fox tank ice Froude-scaled to the hull (lengths and strengths x lambda).
     const double to_hull = terry_fox_scale_ratio * hull_scale;
     if (ice.thickness == 0.0) ice.thickness = 0.040 * to_hull;

@@ -282,8 +282,11 @@ def test_override_errors_name_the_override():
         ihi.load_scenario(STRAIGHT, {"ice.thicknes": 0.05})
     with pytest.raises(ihi.InputError, match="options.segments_per_side"):
         ihi.Model(hull=ihi.load_hull(HULL), options={"segments_per_side": 2})
-    with pytest.raises(TypeError):
+    # a list is a TOML array (points, polygons): where a number is wanted it is bad input
+    with pytest.raises(ihi.InputError, match="ice.thickness: expected a number"):
         ihi.load_scenario(STRAIGHT, {"ice.thickness": [1, 2]})
+    with pytest.raises(TypeError):
+        ihi.load_scenario(STRAIGHT, {"ice.thickness": {"a": 1}})
     with pytest.raises(ihi.FileError):
         ihi.load_hull("/nonexistent/hull.toml")
 

@@ -65,7 +65,9 @@ def test_a_failed_case_is_a_row(out_dir):
     with open(sweep, "w") as f:
         f.write(f'base = "{os.path.join(DATA, "straight_short.toml")}"\n[grid]\n"ice.thickness" = [0.04, -1.0]\n')
     r = ihi_cli("sweep", sweep, "-o", os.path.join(out_dir, "o"))
-    assert r.returncode == 0 and "1 failed" in r.stdout
+    # some cases failed: exit code 3, and stderr names them with the first error
+    assert r.returncode == 3 and "1 failed" in r.stdout, (r.returncode, r.stdout, r.stderr)
+    assert "ihi sweep: 1 of 2 case(s) failed (case_00001); the first error (case_00001): " in r.stderr, r.stderr
     t = pd.read_csv(os.path.join(out_dir, "o", "results.csv"), float_precision="round_trip")
     assert t["status"].tolist() == ["ok", "error"]
     assert "(override ice.thickness = -1): ice.thickness: " in t.loc[1, "error"] and pd.isna(t.loc[1, "X_total_mean_N"])
@@ -90,3 +92,89 @@ def test_example_sweep_files(out_dir, root):
         assert f"1 of {cases} cases (1 run now" in r.stdout
         t = pd.read_csv(os.path.join(d, "results.csv"))
         assert len(t) == 1 and t.loc[0, "status"] == "ok" and t.loc[0, "X_total_mean_N"] < 0
+
+
+def write(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def test_every_case_failed_exits_4_and_names_the_first_error(out_dir):
+    base = write(os.path.join(out_dir, "base.toml"), open(os.path.join(DATA, "straight_short.toml")).read()
+                 .replace('hull = "', 'hull = "' + DATA + '/').replace(DATA + "/" + DATA, DATA))
+    sweep = write(os.path.join(out_dir, "all_bad.toml"),
+                  f'base = "{base}"\n[grid]\n"ice.thickness" = [-1.0, -2.0]\n')
+    r = ihi_cli("sweep", sweep, "-o", os.path.join(out_dir, "o"))
+    assert r.returncode == 4, (r.returncode, r.stdout, r.stderr)
+    assert "2 of 2 case(s) failed (case_00000, case_00001)" in r.stderr
+    assert "ice.thickness" in r.stderr
+
+
+def test_sweep_keys_are_checked_before_any_case_runs(out_dir):
+    base = os.path.join(DATA, "straight_short.toml")
+    # a typo: one error at the sweep file's line and key, with the scenario's allowed keys
+    sweep = write(os.path.join(out_dir, "typo.toml"),
+                  f'base = "{base}"\n[grid]\n"ice.thicknes" = [0.03, 0.04]\n')
+    out = os.path.join(out_dir, "o")
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
+    assert f"{sweep}:3:18: grid.ice.thicknes: not a key of the scenario: unknown key (allowed: " in r.stderr, r.stderr
+    assert "thickness" in r.stderr and not os.path.exists(out)  # nothing ran, nothing written
+    # a key the base already gives in another form (speed_kn in the base, manoeuvre.speed swept)
+    kn = write(os.path.join(out_dir, "kn.toml"), open(base).read().replace("speed = 0.3", "speed_kn = 0.58")
+                   .replace('hull = "', 'hull = "' + DATA + "/"))
+    assert "speed_kn" in open(kn).read()
+    sweep = write(os.path.join(out_dir, "twice.toml"),
+                  f'base = "{kn}"\n[grid]\nmanoeuvre.speed = [0.2, 0.3]\n')
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
+    assert f"{sweep}:3:19: grid.manoeuvre.speed: the base scenario" in r.stderr and "given twice" in r.stderr, r.stderr
+    assert not os.path.exists(out)
+
+
+def test_resume_reruns_failures_and_refuses_a_changed_base(out_dir):
+    base_text = open(os.path.join(DATA, "straight_short.toml")).read()
+    base = write(os.path.join(out_dir, "base.toml"), base_text.replace('hull = "', 'hull = "' + DATA + "/"))
+    sweep = write(os.path.join(out_dir, "s.toml"), f'base = "{base}"\n[grid]\n"ice.thickness" = [0.03, 0.04]\n'
+                  '"options.breaking_factor" = [1.0, -5.0]\n')
+    out = os.path.join(out_dir, "o")
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 3, r.stderr  # the two cases with a factor of -5 fail
+    t = pd.read_csv(os.path.join(out, "results.csv"))
+    assert t["status"].tolist() == ["ok", "error", "ok", "error"]
+    # the same command again: the failed cases run again (and fail again), the others are kept
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 3 and "(2 run now of which 2 failed before, 2 done earlier, 2 failed)" in r.stdout, r.stdout
+    # the base changes: refused, saying how to start over; nothing is touched
+    before = read(os.path.join(out, "results.csv"))
+    write(base, open(base).read().replace("duration = ", "# edited\nduration = "))
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 2 and "the sweep's inputs changed since its 4 finished case(s) ran" in r.stderr, r.stderr
+    assert base in r.stderr and "--restart" in r.stderr
+    assert read(os.path.join(out, "results.csv")) == before
+    # a file the base names (the hull) counts too
+    write(base, base_text.replace('hull = "', 'hull = "' + DATA + "/"))
+    hull_copy = os.path.join(out_dir, "hull.toml")
+    hull = [ln for ln in base_text.splitlines() if ln.startswith("hull = ")][0].split('"')[1]
+    write(hull_copy, open(os.path.join(DATA, hull)).read())
+    write(base, base_text.replace(f'hull = "{hull}"', f'hull = "{hull_copy}"'))
+    r = ihi_cli("sweep", sweep, "-o", out, "--restart")
+    assert r.returncode == 3, r.stderr
+    write(hull_copy, open(hull_copy).read() + "\n# edited\n")
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 2 and hull_copy in r.stderr and "(changed)" in r.stderr, r.stderr
+    # --restart starts over: every case runs again
+    r = ihi_cli("sweep", sweep, "-o", out, "--restart")
+    assert r.returncode == 3 and "(4 run now, 0 done earlier, 2 failed)" in r.stdout, r.stdout
+
+
+def test_progress_lines_when_piped(out_dir):
+    r = ihi_cli("sweep", SWEEP, "-o", os.path.join(out_dir, "o"), "-j", "1")
+    assert r.returncode == 0, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("ihi sweep: [")]
+    assert len(lines) == 9, r.stderr
+    assert lines[0].startswith("ihi sweep: [1/9] case_00000 ok (1/9 done, 0 failed, ")
+    assert "elapsed, ~" in lines[0] and lines[-1].endswith("~00:00 left)")
+    r = ihi_cli("sweep", SWEEP, "-o", os.path.join(out_dir, "q"), "-q")
+    assert r.returncode == 0 and "ihi sweep: [" not in r.stderr

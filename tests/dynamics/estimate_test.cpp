@@ -101,14 +101,13 @@ TEST(DynamicsEstimate, WrittenFileReadsBackToTheSameForces) {
     o.propellers = 1;
     const dynamics_estimate e = estimate_dynamics(h, o);
     EXPECT_EQ(e.def.rudders.size(), 1u);
-    const std::string path = (std::filesystem::temp_directory_path() / "ihi_estimate_test.dynamics.toml").string();
+    const std::string path = (test::test_dir() / "ihi_estimate_test.dynamics.toml").string();
     save_dynamics_estimate(e, path, "test");
     const ship_dynamics a(e.def, h), b(load_dynamics(path), h);
     const hydro_breakdown fa = a.forces({6.0, -0.8, 0.02}, 0.5, 2.0), fb = b.forces({6.0, -0.8, 0.02}, 0.5, 2.0);
     EXPECT_LT(rel(fb.total.X, fa.total.X), 1e-6);
     EXPECT_LT(rel(fb.total.Y, fa.total.Y), 1e-6);
     EXPECT_LT(rel(fb.total.N, fa.total.N), 1e-6);
-    std::filesystem::remove(path);
 }
 
 TEST(DynamicsEstimate, RejectsImpossibleInputs) {

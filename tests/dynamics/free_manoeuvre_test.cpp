@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <thread>
 
@@ -43,6 +44,76 @@ TEST(FreeManoeuvre, Kvlcc2TurningCircleMeetsImoAndConvergesInDt) {
     // A starboard rudder turns the ship to starboard and it slows down in the turn.
     EXPECT_GT(index_of(a, "transfer_m"), 0.0);
     EXPECT_LT(index_of(a, "steady_speed_ratio"), 1.0);
+}
+
+// A synthetic turning-circle track: rudder order from t = 1 s, the ship on a circle of radius
+// R = 10 m at speed U(t) (yaw rate U / R), sampled every 0.1 s for 100 s.
+std::vector<track_point> circle_track(const std::function<double(double)>& speed) {
+    std::vector<track_point> tr;
+    double psi = 0.0, x = 0.0, y = 0.0;
+    for (int i = 0; i <= 1000; ++i) {
+        track_point p;
+        p.t = 0.1 * i;
+        const double U = speed(p.t), r = p.t >= 1.0 ? U / 10.0 : 0.0;
+        p.pose = {x, y, psi};
+        p.velocity = {U, 0.0, r};
+        p.actuators.order.rudder = p.t >= 1.0 ? 0.6 : 0.0;
+        tr.push_back(p);
+        x += 0.1 * U * std::cos(psi), y += 0.1 * U * std::sin(psi), psi += 0.1 * r;
+    }
+    return tr;
+}
+
+TEST(FreeManoeuvre, AStalledTurnHasNoSteadyDiameter) {
+    // Steady: U = 1 m/s all along: steady diameter 2 U / r = 2 R = 20 m (2 L for L = 10 m), speed
+    // ratio 1, nothing refused.
+    std::string refused = "x";
+    auto ok = turning_indices(circle_track([](double) { return 1.0; }), 10.0, &refused);
+    EXPECT_NEAR(index_value(ok, "steady_diameter_m"), 20.0, 1e-9);
+    EXPECT_NEAR(index_value(ok, "steady_speed_ratio"), 1.0, 1e-12);
+    EXPECT_TRUE(refused.empty());
+    // Stalled: the ship stops at t = 40 s (U = 1 - t / 40, then 0.0006 m/s, as the ice stopped the
+    // reported run): over the last quarter (t >= 75.25 s) the mean speed is 0.06 % of U0 = 1 m/s,
+    // below the 5 % limit: no steady diameter, no speed ratio, and the reason says so. The
+    // advance and transfer at 90 deg (reached before the stall) remain.
+    auto stalled = turning_indices(circle_track([](double t) {
+                                       return t < 1.0 ? 1.0 : t < 40.0 ? 1.0 - (t - 1.0) / 39.0 * 0.9994 : 0.0006;
+                                   }),
+                                   10.0, &refused);
+    EXPECT_TRUE(std::isnan(index_value(stalled, "steady_diameter_m")));
+    EXPECT_TRUE(std::isnan(index_value(stalled, "steady_speed_ratio")));
+    EXPECT_FALSE(std::isnan(index_value(stalled, "advance_m")));
+    EXPECT_NE(refused.find("stalled: the speed fell to 0.06 % of the approach speed"), std::string::npos) << refused;
+    // 6 % of the approach speed is slow but turning: kept.
+    auto slow = turning_indices(circle_track([](double t) {
+                                    return t < 1.0 ? 1.0 : t < 40.0 ? 1.0 - (t - 1.0) / 39.0 * 0.94 : 0.06;
+                                }),
+                                10.0, &refused);
+    EXPECT_NEAR(index_value(slow, "steady_diameter_m"), 20.0, 1e-9);
+    EXPECT_TRUE(refused.empty());
+}
+
+TEST(FreeManoeuvre, AShipStoppedByTheIceReportsNoTurningDiameter) {
+    // The Terry Fox 35 deg turn at the default propeller rate (the open-water self-propulsion point
+    // at 0.3 m/s) in 80 mm ice: the ice stops the ship (3.8 % of the approach speed over the last
+    // quarter). The run warns (summary.json "warnings"/"warning_notes") instead of a diameter.
+    const std::string hulls = test::source_path("hulls");
+    const std::string path =
+        test::write_temp("stall.toml", "[ship]\nhull = \"" + hulls +
+                                           "/terry_fox_model.toml\"\n"
+                                           "dynamics = \"" +
+                                           hulls +
+                                           "/terry_fox_model.dynamics.toml\"\n"
+                                           "[ice]\nthickness = 0.08\nflexural_strength = 31.5e3\n"
+                                           "[simulation]\ndt = 0.01\n"
+                                           "[manoeuvre]\ntype = \"turning_circle\"\nspeed = 0.3\nrudder_deg = 35.0\n"
+                                           "duration = 60.0\n");
+    const run_result r = run_scenario(load_scenario(path));
+    EXPECT_TRUE(std::isnan(index_value(r.indices, "steady_diameter_L")));
+    ASSERT_EQ(r.run_warnings.size(), 1u);
+    EXPECT_EQ(r.run_warnings[0].first, "turning_stalled");
+    EXPECT_NE(r.run_warnings[0].second.find("stalled: the speed fell to"), std::string::npos)
+        << r.run_warnings[0].second;
 }
 
 TEST(FreeManoeuvre, PortAndStarboardTurnsMirrorWhenTheFlowStraighteningIsSymmetric) {
@@ -222,7 +293,7 @@ TEST(FreeManoeuvre, StallCreepVanishesWithDt) {
 
 
 TEST(FreeManoeuvre, ControlTableInterpolatesAndBadTablesNameTheLine) {
-    const std::string dir = ::testing::TempDir();
+    const std::string dir = test::test_dir().string();
     auto write = [&](const std::string& name, const std::string& text) {
         const std::string p = dir + "/" + name;
         FILE* f = std::fopen(p.c_str(), "w");

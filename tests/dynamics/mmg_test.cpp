@@ -188,7 +188,7 @@ TEST(Dynamics, BadDynamicsFilesNameFileLineAndKey) {
         {"negative diameter", with("diameter_m = 0.216", "diameter_m = -0.216"), "propeller[1].diameter_m: -0.216 is out of range"},
         {"bad resistance choice", with("resistance = \"constant_r0\"", "resistance = \"holtrop\""), "hull.resistance: 'holtrop' is not a valid choice"},
     };
-    const std::string p = ::testing::TempDir() + "/bad_dynamics.toml";
+    const std::string p = (test::test_dir() / "bad_dynamics.toml").string();
     for (const auto& c : cases) {
         std::ofstream(p) << c.text;
         try {

@@ -26,11 +26,7 @@ duration = 40.0
 dt = 0.01
 )";
 
-std::string write_temp(const std::string& name, const std::string& content) {
-    const fs::path p = fs::temp_directory_path() / name;
-    std::ofstream(p) << content;
-    return p.string();
-}
+using test::write_temp;
 
 std::string with_hull(std::string s) {
     const std::string hull = test::source_path("hulls/terry_fox_model.toml");
@@ -278,9 +274,7 @@ TEST(InputErrors, HullParameterConsistencyErrorsNameFileLineAndKey) {
 }
 
 TEST(InputErrors, MissingRelativeFilesSayWhatTheyWereResolvedAgainst) {
-    const fs::path dir = fs::temp_directory_path() / "ihi_relative_paths";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = test::test_dir();
     const std::string scen = (dir / "s.toml").string();
     std::ofstream(scen) << replace(good_scenario, "HULL", "hulls/nope.toml");
     try {
@@ -303,7 +297,6 @@ TEST(InputErrors, MissingRelativeFilesSayWhatTheyWereResolvedAgainst) {
                       dir.string() + ": " + (dir / "nope.toml").string() + "): no such file");
     }
     fs::current_path(cwd);
-    fs::remove_all(dir);
 }
 
 namespace {

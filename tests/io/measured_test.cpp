@@ -16,9 +16,7 @@ namespace {
 const std::vector<std::string> cases{"straight_v030", "turn_r10_v030", "drift_r10_v030_p20"};
 
 std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = fs::temp_directory_path() / ("ihi_measured_" + name + ".csv");
-    std::ofstream(p) << text;
-    return p.string();
+    return test::write_temp("ihi_measured_" + name + ".csv", text);
 }
 
 std::string error_of(const std::string& path) {

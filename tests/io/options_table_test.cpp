@@ -148,8 +148,7 @@ TEST(OptionsTable, SummaryEchoIsAnOptionsTableThatReadsBackToTheRunsOptions) {
     s.model.options.cusp_sliding_angle = ihi::units::deg_to_rad(12.5);
     s.model.options.drag_coefficient = 0.8125;
     s.model.options.coverage = ihi::coverage_rule::full;
-    const fs::path dir = fs::temp_directory_path() / "ihi_options_echo";
-    fs::remove_all(dir);
+    const fs::path dir = ihi::test::test_dir() / "ihi_options_echo";
     ihi::run_scenario_to_directory(s, dir.string());
     std::ifstream js(dir / "summary.json");
     const nlohmann::json j = nlohmann::json::parse(js);
@@ -163,5 +162,4 @@ TEST(OptionsTable, SummaryEchoIsAnOptionsTableThatReadsBackToTheRunsOptions) {
     const auto m = ihi::make_model(s.model);
     expect_same_options(back, m->options());
     EXPECT_EQ(j.at("options").size(), ihi::model_option_table().size());
-    fs::remove_all(dir);
 }

@@ -39,7 +39,7 @@ TEST(RunDirectory, SmoothedColumnsPsdAndSummaryBlocks) {
     ihi::scenario s = ihi::test::straight_scenario(0.3, 24.0, 20.0);
     s.output.smoothing_s = 0.05;  // 5 steps of 0.01 s
     s.output.width_spacing = 0.02;
-    const fs::path dir = fs::temp_directory_path() / "ihi_run_directory_test";
+    const fs::path dir = ihi::test::test_dir() / "ihi_run_directory_test";
     const ihi::run_result r = ihi::run_scenario_to_directory(s, dir.string());
     // timeseries.csv: the raw columns as before, the smoothed ones appended: each the mean of the
     // last 5 raw values (to the 9 digits of the file).
@@ -79,14 +79,12 @@ TEST(RunDirectory, SmoothedColumnsPsdAndSummaryBlocks) {
     const auto w = read_csv(dir / "channel_width.csv");
     const double s_last = std::stod(w.back()[0]), s_first = std::stod(w[1][0]);
     EXPECT_NEAR((s_last - s_first) / static_cast<double>(w.size() - 2), 0.02, 0.002);
-    fs::remove_all(dir);
 }
 
 TEST(RunDirectory, BadSmoothingIsRefusedBeforeAnythingIsWritten) {
     ihi::scenario s = ihi::test::straight_scenario(0.3, 22.0, 20.0);
     s.output.smoothing_s = -1.0;
-    const fs::path dir = fs::temp_directory_path() / "ihi_run_directory_bad";
-    fs::remove_all(dir);
+    const fs::path dir = ihi::test::test_dir() / "ihi_run_directory_bad";
     try {
         ihi::run_scenario_to_directory(s, dir.string());
         ADD_FAILURE() << "no error";

@@ -47,7 +47,7 @@ long long peak_of_run(double duration) {
     // would be the driver's and the writers'.
     s.model.open_water = true;
     s.output.timeseries_every = 10;  // every row still passes the writer; a smaller file
-    const fs::path dir = fs::temp_directory_path() / "ihi_memory_run";
+    const fs::path dir = ihi::test::test_dir() / "ihi_memory_run";
     const long long base = live.load();
     peak.store(base);
     ihi::run_scenario_to_directory(s, dir.string());

@@ -26,11 +26,7 @@ std::string message_of(const std::function<void()>& f) {
     return "";
 }
 
-std::string write_temp(const std::string& name, const std::string& content) {
-    const fs::path p = fs::temp_directory_path() / name;
-    std::ofstream(p) << content;
-    return p.string();
-}
+using test::write_temp;
 
 }  // namespace
 

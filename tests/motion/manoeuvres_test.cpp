@@ -8,6 +8,7 @@
 #include "ihi/error.hpp"
 #include "ihi/motion.hpp"
 #include "ihi/units.hpp"
+#include "support.hpp"
 
 using namespace ihi;
 
@@ -176,7 +177,7 @@ TEST(Manoeuvres, VelocityTableIntegratesExactlyForConstantRows) {
 }
 
 TEST(Manoeuvres, TableFileErrorsNameTheLine) {
-    const std::string p = (std::filesystem::temp_directory_path() / "ihi_table_bad.csv").string();
+    const std::string p = (test::test_dir() / "ihi_table_bad.csv").string();
     auto expect_error = [&](const std::string& content, const std::string& what) {
         std::ofstream(p) << content;
         try {

@@ -15,7 +15,7 @@ if [ -z "$CHROME" ]; then
 fi
 rm -rf "$WORK"
 mkdir -p "$WORK"
-"$IHI" validate --quick --matrix "$SRC/validation/terry_fox" --cases "$CASES" -o "$WORK/report"
+"$IHI" validate --quick --checks --matrix "$SRC/validation/terry_fox" --cases "$CASES" -o "$WORK/report"
 URL="file://$WORK/report/report.html"
 FLAGS=(--headless --no-sandbox --disable-gpu --hide-scrollbars --user-data-dir="$WORK/profile" --no-first-run)
 timeout 120 "$CHROME" "${FLAGS[@]}" --window-size=1360,6200 --screenshot="$WORK/screenshot.png" "$URL" >/dev/null 2>"$WORK/chromium.log" || {

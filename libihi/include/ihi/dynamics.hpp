@@ -267,7 +267,17 @@ double index_value(const std::vector<manoeuvre_index>& indices, const std::strin
 /// change, tactical diameter at 180 deg (each also in ship lengths `L`), the steady turning
 /// diameter 2 U / |r| and the speed ratio U / U0 over the last quarter of the track, and the
 /// times to 90 and 180 deg. Indices the track does not reach are left out.
-std::vector<manoeuvre_index> turning_indices(const std::vector<track_point>& track, double length);
+/// A ship that stalled (mean speed over the last quarter below turning_stall_ratio of the approach
+/// speed U0, e.g. stopped by the ice) has no steady turn: the steady diameter and speed ratio are
+/// left out and `refused` (if given) says why ("stalled: the speed fell to 0.06 % of the approach
+/// speed ..."); it is left empty otherwise.
+std::vector<manoeuvre_index> turning_indices(const std::vector<track_point>& track, double length,
+                                             std::string* refused = nullptr);
+
+/// Below this share of the approach speed over the last quarter of a turning circle the ship
+/// counts as stalled and its steady-turn indices are refused (5 %: a turn at 1/20 of the approach
+/// speed is no steady turn of that approach).
+inline constexpr double turning_stall_ratio = 0.05;
 
 /// The outcome of one IMO criterion.
 enum class imo_status {

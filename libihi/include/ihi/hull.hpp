@@ -28,6 +28,7 @@ struct hull_source {
     double scale_ratio = 1.0;         ///< lambda applied to the source [-]
     double source_scale_ratio = 1.0;  ///< the source's own scale ratio [-]
     double band_height = 0.0;         ///< half-height of the normal-averaging band [m of the source]
+    std::string units = "m";          ///< unit of the source's coordinates ("m", "mm", "cm", "in", "ft")
 };
 
 /// A hull as loaded from a hull file (hulls/README.md) or built in code.

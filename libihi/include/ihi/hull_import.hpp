@@ -13,6 +13,9 @@ namespace ihi {
 /// How a hull is cut out of its source geometry. Lengths [m] of the source (before scaling),
 /// angles [rad].
 struct hull_import_options {
+    /// Unit of the source's coordinates: "m" (default), "mm", "cm", "in" or "ft". The source is
+    /// converted to metres first; every length below is then in metres.
+    std::string units = "m";
     double draught = 0.0;      ///< water plane above the lowest point of the source, at x_ref [m]
     double trim = 0.0;         ///< trim angle, > 0 by the stern (bow up) [rad]
     double heel = 0.0;         ///< heel angle, > 0 starboard down [rad]
@@ -29,6 +32,10 @@ struct hull_import_options {
     double yaw_inertia = 0.0;           ///< > 0: use this yaw inertia [kg m^2] instead of the estimate
     std::string name;                   ///< hull name; empty = the source file's stem
 };
+
+/// Metres per unit of a source's coordinates for `units` ("m" 1, "mm" 0.001, "cm" 0.01, "in"
+/// 0.0254, "ft" 0.3048); throws ihi::error{errc::invalid_input} naming --units for any other.
+double length_unit_m(const std::string& units);
 
 /// Surface points and triangles (indices into points), in metres.
 struct tri_surface {

@@ -43,7 +43,7 @@ struct ice_def {
     double elastic_modulus = 0.0;        ///< E [Pa]; 0 = from the preset
     double poisson = 0.3;                ///< nu [-]
     double density = 900.0;              ///< rho_i [kg/m^3]
-    double water_density = 1000.0;       ///< rho_w [kg/m^3]
+    double water_density = 0.0;          ///< rho_w [kg/m^3]; 0 = from the hull's scale (water_density_for_scale)
     double friction = -1.0;              ///< hull-ice friction coefficient mu [-]; -1 = from the preset
     ice_preset preset = ice_preset::automatic;
     /// Level or pre-sawn (docs/model.md §3.11); the three sizes below apply to pre-sawn ice only.
@@ -66,6 +66,9 @@ double presawn_ice_fraction(double D, double W, double kerf) noexcept;
 /// strength, and the preset `automatic` resolves to for a hull of geometric scale `hull_scale`.
 inline constexpr double terry_fox_scale_ratio = 21.8;
 ice_preset preset_for_scale(double hull_scale) noexcept;
+/// The water a hull of geometric scale `hull_scale` floats in unless told otherwise: fresh tank
+/// water 1000 kg/m^3 for a model (scale < 1), sea water 1025 kg/m^3 at full scale.
+double water_density_for_scale(double hull_scale) noexcept;
 
 /// Returns `ice` with the derived values filled in and the preset resolved for a hull of
 /// geometric scale `hull_scale` (model / full size; the default is the Terry Fox model's). Idempotent.

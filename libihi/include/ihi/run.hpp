@@ -102,6 +102,10 @@ struct run_result {
     /// and the IMO MSC.137(76) criteria of a standard turning or zig-zag test (imo_msc137_criteria).
     double ship_L_over_V = 0.0;
     std::vector<imo_criterion> imo;
+    /// Doubts about the run's own results, (kind, message), e.g. ("turning_stalled", "stalled: the
+    /// speed fell to ..."): summary.json lists the kinds in "warnings" and the messages in
+    /// "warning_notes" (with the scenario's), `ihi run` prints them on stderr.
+    std::vector<std::pair<std::string, std::string>> run_warnings;
 };
 
 /// Progress callback: fraction done in [0, 1].
@@ -132,6 +136,10 @@ struct run_record {
     std::vector<polygon_with_holes> channel;  ///< final channel, earth frame
     /// With `[output] smoothing_s` > 0: the loads of each row of `series` smoothed (ihi::load_smoother), else empty.
     std::vector<force_breakdown> smoothed;
+    /// The columns of timeseries.csv for this scenario (the same names in the same order) and
+    /// their values at each row of `series`, row-major (columns.size() values a row).
+    std::vector<std::string> columns;
+    std::vector<double> table;
 };
 
 /// Runs the scenario in memory and keeps the time series and the channel (what run_scenario_to_directory

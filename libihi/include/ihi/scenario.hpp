@@ -56,6 +56,9 @@ struct scenario {
     /// Doubtful but runnable input found while reading, (kind, message): summary.json lists the kinds
     /// in "warnings" (count 1) and the messages in "warning_notes"; `ihi run` prints them on stderr.
     std::vector<std::pair<std::string, std::string>> warnings;
+    /// The files the scenario file names and load_scenario read (hull, dynamics, tables, channel
+    /// and grid files), as resolved paths in the order read; empty if built in code.
+    std::vector<std::string> input_files;
 };
 
 /// The manoeuvre's type name ("straight", ..., "turning_circle", "zigzag", ...).

@@ -18,6 +18,7 @@ namespace ihi {
 struct sweep_axis {
     std::string key;
     std::vector<std::string> values;
+    int line = 0, column = 0;  ///< where the key is in the sweep file (0: built in code)
 };
 
 /// One Monte-Carlo parameter: uniform on [a, b), or normal with mean a and standard deviation b.
@@ -26,11 +27,13 @@ struct sweep_distribution {
     std::string key;
     kind type = kind::uniform;
     double a = 0.0, b = 0.0;
+    int line = 0, column = 0;  ///< where the key is in the sweep file (0: built in code)
 };
 
 /// A sweep: the base scenario file and either a grid (every combination, the last axis varying
 /// fastest) or `samples` Monte-Carlo cases drawn from `random` with `seed`.
 struct sweep_def {
+    std::string path;  ///< the sweep file ("" if built in code)
     std::string base;  ///< base scenario file
     std::vector<sweep_axis> grid;
     std::vector<sweep_distribution> random;
@@ -63,6 +66,26 @@ std::vector<sweep_case> expand_sweep(const sweep_def& def);
 /// Loads a sweep file (README "Sweeps"); `base` resolves against the file's folder.
 /// Throws ihi::error{errc::invalid_input} with `FILE:LINE:COL: KEY: problem (allowed: ...)`.
 sweep_def load_sweep(const std::string& path);
+
+/// Checks the sweep's keys against the scenario schema before any case runs: loads the base
+/// scenario with `first`'s values (a case of `def`, normally case 0) and, where that fails because
+/// of a key rather than a value (a key the scenario does not have, one the base already gives in
+/// another form such as speed_kn for manoeuvre.speed, a key under a value), throws
+/// ihi::error{errc::invalid_input} `SWEEP:LINE:COL: grid.KEY: problem (allowed: ...)` at the key's
+/// line in the sweep file. A value a case cannot run with is that case's failure, not this check's.
+void check_sweep_keys(const sweep_def& def, const sweep_case& first);
+
+/// One input of a sweep and the FNV-1a 64 hash of its bytes (16 hex digits).
+struct sweep_input {
+    std::string path;
+    std::string hash;
+};
+
+/// What a sweep's results depend on: the sweep file, the base scenario and every file the base
+/// names (hull, dynamics, tables, channel and grid files; scenario::input_files of `first`'s
+/// scenario), each with the hash of its contents. A resumed sweep compares them with the ones it
+/// started with. Throws ihi::error if a file cannot be read.
+std::vector<sweep_input> sweep_inputs(const sweep_def& def, const sweep_case& first);
 
 /// The summary statistics of a run as (column name, value): mean/std/p95 of X, Y, N of every
 /// module, the channel width statistics, the window and the step counts. The same names for every

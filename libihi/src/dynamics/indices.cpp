@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "ihi/dynamics.hpp"
 #include "ihi/units.hpp"
 #include "vec.hpp"
@@ -14,8 +16,9 @@ double index_value(const std::vector<manoeuvre_index>& indices, const std::strin
     return std::nan("");
 }
 
-std::vector<manoeuvre_index> turning_indices(const std::vector<track_point>& tr, double L) {
+std::vector<manoeuvre_index> turning_indices(const std::vector<track_point>& tr, double L, std::string* refused) {
     std::vector<manoeuvre_index> out;
+    if (refused) refused->clear();
     std::size_t i0 = 0;
     while (i0 < tr.size() && tr[i0].actuators.order.rudder == 0.0) ++i0;
     if (i0 >= tr.size()) return out;
@@ -61,7 +64,14 @@ std::vector<manoeuvre_index> turning_indices(const std::vector<track_point>& tr,
         su += std::hypot(tr[i].velocity.u, tr[i].velocity.v);
         sr += std::abs(tr[i].velocity.r);
     }
-    if (n > 0 && sr > 0.0) {
+    const double ratio = n > 0 && U0 > 0.0 ? su / static_cast<double>(n) / U0 : 1.0;
+    if (n > 0 && ratio < turning_stall_ratio) {
+        if (refused)
+            *refused = fmt::format(
+                "stalled: the speed fell to {:.2g} % of the approach speed ({:.3g} of {:.3g} m/s, mean over the last "
+                "quarter of the run; below {:g} % the turn is not steady): no steady turning diameter or speed ratio",
+                100.0 * ratio, su / static_cast<double>(n), U0, 100.0 * turning_stall_ratio);
+    } else if (n > 0 && sr > 0.0) {
         out.push_back({"steady_diameter_m", 2.0 * su / sr});
         out.push_back({"steady_diameter_L", 2.0 * su / sr / L});
         if (U0 > 0.0) out.push_back({"steady_speed_ratio", su / static_cast<double>(n) / U0});

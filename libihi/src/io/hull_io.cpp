@@ -118,6 +118,7 @@ hull_def load_hull(const std::string& path) {
         h.source.scale_ratio = src->number_or("scale_ratio", {1.0, 1000.0}, 1.0);
         h.source.source_scale_ratio = src->number_or("source_scale_ratio", {1.0, 1000.0}, 1.0);
         h.source.band_height = src->number_or("band_m", {0.0, 1e4}, 0.0);
+        h.source.units = src->optional_choice("units", {"m", "mm", "cm", "in", "ft"}).value_or("m");
         src->finish();
     }
     r.finish();
@@ -169,6 +170,7 @@ void save_hull(const hull_def& h, const std::string& path, const std::string& he
             "scale_ratio = {:.9g}\nsource_scale_ratio = {:.9g}\nband_m = {:.9g}\n",
             q.kind, q.file, q.sha256, q.draught, units::rad_to_deg(q.trim), units::rad_to_deg(q.heel), q.scale_ratio,
             q.source_scale_ratio, q.band_height);
+        if (q.units != "m") s += fmt::format("units = \"{}\"\n", q.units);
     }
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     if (!out) throw error(errc::io_error, path + ": cannot write file");

@@ -25,9 +25,12 @@ run_record run_scenario_recorded(const scenario& s, const progress_fn& progress)
     run_record out;
     std::optional<load_smoother> smoother;
     if (s.output.smoothing_s > 0.0) smoother.emplace(s.output.smoothing_s, m->dt());
+    const io::timeseries_layout layout(s);
+    out.columns = layout.names();
     io::row_observer keep = [&](const io::step_row& r) {
         out.series.push_back({r.t, *r.s, *r.f, *r.c});
         if (smoother) out.smoothed.push_back(smoother->push(*r.f));
+        layout.values(r, smoother ? &out.smoothed.back() : nullptr, out.table);
         if (r.a) out.actuators.push_back(*r.a);
         if (r.h) out.hydro.push_back(*r.h);
     };

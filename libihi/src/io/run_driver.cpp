@@ -404,7 +404,11 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
             if (k == "rudder_deg") rudder_deg = std::abs(v);
             if (k == "switch_heading_deg") check_deg = v;
         }
-        if (type == "turning_circle") r.indices = turning_indices(track, L);
+        if (type == "turning_circle") {
+            std::string refused;
+            r.indices = turning_indices(track, L, &refused);
+            if (!refused.empty()) r.run_warnings.emplace_back("turning_stalled", "turning circle: " + refused);
+        }
         if (type == "zigzag") r.indices = zigzag_indices(track, units::deg_to_rad(check_deg), L);
         if (free_n > 0) {
             r.indices.push_back({"mean_surge_speed_mps", free_su / static_cast<double>(free_n)});

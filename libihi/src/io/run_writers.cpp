@@ -31,74 +31,161 @@ void write_file(const fs::path& p, const std::string& content) {
     if (!out) throw error(errc::io_error, p.string() + ": write failed (disk full?)");
 }
 
-timeseries_writer::timeseries_writer(const fs::path& path, const scenario& s) : path_(path) {
-    out_.rdbuf()->pubsetbuf(buffer_, sizeof buffer_);
-    out_.open(path, std::ios::binary | std::ios::trunc);
-    if (!out_) throw error(errc::io_error, path.string() + ": cannot write file");
-    every_ = std::max(1, s.output.timeseries_every);
-    free_ = s.free.has_value();
-    std::string h =
-        "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,"
-        "X_breaking_N,Y_breaking_N,N_breaking_Nm,X_clearing_N,Y_clearing_N,N_clearing_Nm,"
-        "X_buoyancy_N,Y_buoyancy_N,N_buoyancy_Nm,X_total_N,Y_total_N,N_total_Nm,"
-        "contact_length_m,n_contact,n_crushing,n_bending,n_shear,drift_rad";
+// The columns of timeseries.csv (README "Outputs"), in order: one list for the file and for
+// run_record::columns (Python's to_pandas), so that the two cannot drift apart.
+timeseries_layout::timeseries_layout(const scenario& s) {
+    auto add = [&](std::string name, column_kind k) {
+        names_.push_back(std::move(name));
+        kinds_.push_back(k);
+    };
+    add("t_s", column_kind::time);
+    for (const char* c : {"x_m", "y_m", "psi_rad", "u_mps", "v_mps", "r_radps"}) add(c, column_kind::real);
+    for (const char* mod : {"breaking", "clearing", "buoyancy", "total"}) {
+        add(fmt::format("X_{}_N", mod), column_kind::real);
+        add(fmt::format("Y_{}_N", mod), column_kind::real);
+        add(fmt::format("N_{}_Nm", mod), column_kind::real);
+    }
+    add("contact_length_m", column_kind::real);
+    for (const char* c : {"n_contact", "n_crushing", "n_bending", "n_shear"}) add(c, column_kind::integer);
+    add("drift_rad", column_kind::real);
     const char* side[2] = {"port", "stbd"};
     const char* half[2] = {"aft", "fore"};
     const char* mode[4] = {"none", "crushing", "bending", "shear"};
     for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 2; ++b)
-            for (int c = 1; c < 4; ++c) h += fmt::format(",n_{}_{}_{}", side[a], half[b], mode[c]);
+            for (int c = 1; c < 4; ++c) add(fmt::format("n_{}_{}_{}", side[a], half[b], mode[c]), column_kind::integer);
+    // The resultant horizontal ice load: its magnitude and the direction it acts towards, in the
+    // body frame (from x towards y, starboard) and in the earth frame (from x_E towards y_E, as psi).
+    add("F_total_N", column_kind::real);
+    add("F_dir_body_deg", column_kind::real);
+    add("F_dir_earth_deg", column_kind::real);
+    free_ = s.free.has_value();
     if (free_)
-        h += ",rudder_rad,rudder_order_rad,propeller_rate_rps,propeller_order_rps,thrust_N,advance_ratio,"
-             "X_hull_N,Y_hull_N,N_hull_Nm,X_propeller_N,Y_propeller_N,N_propeller_Nm,X_rudder_N,Y_rudder_N,N_rudder_Nm";
+        for (const char* c : {"rudder_rad", "rudder_order_rad", "propeller_rate_rps", "propeller_order_rps", "thrust_N",
+                              "advance_ratio", "X_hull_N", "Y_hull_N", "N_hull_Nm", "X_propeller_N", "Y_propeller_N",
+                              "N_propeller_Nm", "X_rudder_N", "Y_rudder_N", "N_rudder_Nm"})
+            add(c, column_kind::real);
     drift_ = !s.model.ice_drift.empty();
-    if (drift_) h += ",ice_vx_mps,ice_vy_mps,ice_dx_m,ice_dy_m";
+    if (drift_)
+        for (const char* c : {"ice_vx_mps", "ice_vy_mps", "ice_dx_m", "ice_dy_m"}) add(c, column_kind::real);
     local_ice_ = has_local_ice(s.model);
-    if (local_ice_) h += ",bow_ice_thickness_m,bow_ice_flexural_strength_pa";
-    if (s.output.smoothing_s > 0.0) {
-        smoother_ = std::make_unique<load_smoother>(s.output.smoothing_s, s.model.dt);
-        for (const char* mod : {"breaking", "clearing", "buoyancy", "total"})
-            h += fmt::format(",X_{0}_smoothed_N,Y_{0}_smoothed_N,N_{0}_smoothed_Nm", mod);
+    if (local_ice_)
+        for (const char* c : {"bow_ice_thickness_m", "bow_ice_flexural_strength_pa"}) add(c, column_kind::real);
+    smoothed_ = s.output.smoothing_s > 0.0;
+    if (smoothed_)
+        for (const char* mod : {"breaking", "clearing", "buoyancy", "total"}) {
+            add(fmt::format("X_{}_smoothed_N", mod), column_kind::real);
+            add(fmt::format("Y_{}_smoothed_N", mod), column_kind::real);
+            add(fmt::format("N_{}_smoothed_Nm", mod), column_kind::real);
+        }
+}
+
+void timeseries_layout::values(const step_row& r, const force_breakdown* smoothed, std::vector<double>& out) const {
+    const auto& q = r.s->pose;
+    const auto& v = r.s->velocity;
+    const force_breakdown& f = *r.f;
+    const contact_summary& c = *r.c;
+    auto g = [&](const generalized_force& x) {
+        out.push_back(x.X);
+        out.push_back(x.Y);
+        out.push_back(x.N);
+    };
+    out.insert(out.end(), {r.t, q.x, q.y, q.psi, v.u, v.v, v.r});
+    g(f.breaking);
+    g(f.clearing);
+    g(f.buoyancy);
+    g(f.total);
+    out.insert(out.end(), {c.contact_length, static_cast<double>(c.n_contact), static_cast<double>(c.n_crushing),
+                           static_cast<double>(c.n_bending), static_cast<double>(c.n_shear), drift_angle(v)});
+    for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+            for (int m = 1; m < 4; ++m) out.push_back(static_cast<double>(c.n[a][b][m]));
+    const double F = std::hypot(f.total.X, f.total.Y);
+    const double dir_body = F > 0.0 ? units::rad_to_deg(std::atan2(f.total.Y, f.total.X)) : std::nan("");
+    out.insert(out.end(), {F, dir_body, F > 0.0 ? load_direction_earth_deg(dir_body, q.psi) : std::nan("")});
+    if (free_) {
+        if (r.a && r.h) {
+            const actuator_state& ac = *r.a;
+            const hydro_breakdown& hy = *r.h;
+            out.insert(out.end(), {ac.rudder, ac.order.rudder, ac.propeller_rate, ac.order.propeller_rate, hy.thrust,
+                                   hy.advance_ratio});
+            g(hy.hull);
+            g(hy.propeller);
+            g(hy.rudder);
+        } else {
+            out.insert(out.end(), 15, std::nan(""));
+        }
     }
-    h += "\n";
-    out_ << h;
+    if (drift_) {
+        if (r.sim) {
+            const vec2 dv = r.sim->ice_drift(), dx = r.sim->ice_drift_offset();
+            out.insert(out.end(), {dv.x, dv.y, dx.x, dx.y});
+        } else {
+            out.insert(out.end(), 4, std::nan(""));
+        }
+    }
+    if (local_ice_) {
+        if (r.sim) {
+            // The ice at the stem's waterline point (body (x_fore, 0)), in the ice frame.
+            const double xf = r.sim->get_model().x_fore();
+            const ice_def ice = r.sim->ice_at(q.x + std::cos(q.psi) * xf, q.y + std::sin(q.psi) * xf);
+            out.insert(out.end(), {ice.thickness, ice.flexural_strength});
+        } else {
+            out.insert(out.end(), 2, std::nan(""));
+        }
+    }
+    if (smoothed_) {
+        if (smoothed) {
+            g(smoothed->breaking);
+            g(smoothed->clearing);
+            g(smoothed->buoyancy);
+            g(smoothed->total);
+        } else {
+            out.insert(out.end(), 12, std::nan(""));
+        }
+    }
+}
+
+double load_direction_earth_deg(double dir_body_deg, double psi) {
+    double d = dir_body_deg + units::rad_to_deg(psi);
+    d = std::fmod(d + 180.0, 360.0);
+    if (d < 0.0) d += 360.0;
+    return d - 180.0;  // (-180, 180], as the body direction
+}
+
+timeseries_writer::timeseries_writer(const fs::path& path, const scenario& s) : path_(path), layout_(s) {
+    out_.rdbuf()->pubsetbuf(buffer_, sizeof buffer_);
+    out_.open(path, std::ios::binary | std::ios::trunc);
+    if (!out_) throw error(errc::io_error, path.string() + ": cannot write file");
+    every_ = std::max(1, s.output.timeseries_every);
+    if (s.output.smoothing_s > 0.0) smoother_ = std::make_unique<load_smoother>(s.output.smoothing_s, s.model.dt);
+    std::string h;
+    for (const auto& n : layout_.names()) h += (h.empty() ? "" : ",") + n;
+    out_ << h << "\n";
 }
 
 void timeseries_writer::row(const step_row& r) {
     // The moving mean sees every step; the file gets every `timeseries_every`-th row.
     const force_breakdown* smoothed = smoother_ ? &smoother_->push(*r.f) : nullptr;
     if (r.k % every_ != 0) return;
-    const auto& q = r.s->pose;
-    const auto& v = r.s->velocity;
-    const force_breakdown& f = *r.f;
-    const contact_summary& c = *r.c;
-    auto g = [&](const generalized_force& x) { return fmt::format("{},{},{}", num(x.X), num(x.Y), num(x.N)); };
-    line_ = fmt::format("{:.6f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.t, num(q.x), num(q.y), num(q.psi),
-                        num(v.u), num(v.v), num(v.r), g(f.breaking), g(f.clearing), g(f.buoyancy), g(f.total),
-                        num(c.contact_length), c.n_contact, c.n_crushing, c.n_bending, c.n_shear, num(drift_angle(v)));
-    for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b)
-            for (int m = 1; m < 4; ++m) line_ += fmt::format(",{}", c.n[a][b][m]);
-    if (free_ && r.a && r.h) {
-        const actuator_state& ac = *r.a;
-        const hydro_breakdown& hy = *r.h;
-        line_ += fmt::format(",{},{},{},{},{},{},{},{},{}", num(ac.rudder), num(ac.order.rudder),
-                             num(ac.propeller_rate), num(ac.order.propeller_rate), num(hy.thrust),
-                             num(hy.advance_ratio), g(hy.hull), g(hy.propeller), g(hy.rudder));
+    values_.clear();
+    layout_.values(r, smoothed, values_);
+    line_.clear();
+    const auto& kinds = layout_.kinds();
+    for (std::size_t i = 0; i < values_.size(); ++i) {
+        if (i > 0) line_ += ',';
+        switch (kinds[i]) {
+            case column_kind::time:
+                line_ += fmt::format("{:.6f}", values_[i]);
+                break;
+            case column_kind::integer:
+                line_ += fmt::format("{}", static_cast<long long>(values_[i]));
+                break;
+            case column_kind::real:
+                line_ += num(values_[i]);
+                break;
+        }
     }
-    if (drift_ && r.sim) {
-        const vec2 dv = r.sim->ice_drift(), dx = r.sim->ice_drift_offset();
-        line_ += fmt::format(",{},{},{},{}", num(dv.x), num(dv.y), num(dx.x), num(dx.y));
-    }
-    if (local_ice_ && r.sim) {
-        // The ice at the stem's waterline point (body (x_fore, 0)), in the ice frame.
-        const double xf = r.sim->get_model().x_fore();
-        const ice_def ice = r.sim->ice_at(q.x + std::cos(q.psi) * xf, q.y + std::sin(q.psi) * xf);
-        line_ += fmt::format(",{},{}", num(ice.thickness), num(ice.flexural_strength));
-    }
-    if (smoothed)
-        line_ += fmt::format(",{},{},{},{}", g(smoothed->breaking), g(smoothed->clearing), g(smoothed->buoyancy),
-                             g(smoothed->total));
     line_ += "\n";
     out_ << line_;
     if (!out_) throw error(errc::io_error, path_.string() + ": write failed (disk full?)");
@@ -658,6 +745,9 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                 {"poisson", ice.poisson},
                 {"density_kgpm3", ice.density},
                 {"water_density_kgpm3", ice.water_density},
+                {"water_density_from", s.model.ice.water_density > 0.0 ? "set in the scenario"
+                                       : m.def().hull.scale < 1.0 ? "default for a model-scale hull: fresh tank water"
+                                                                  : "default for a full-scale hull: sea water"},
                 {"friction", ice.friction},
                 {"characteristic_length_m", characteristic_length(ice)},
                 {"croasdale_line_load_Npm", croasdale_line_load(ice)}};
@@ -853,6 +943,8 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
                                {"note",
                                 "indices measured from the centre of mass at the first non-zero rudder order "
                                 "(IMO MSC.137(76) definitions); speeds are means over the statistics window"}};
+        for (const auto& [kind, text] : r.run_warnings)
+            if (kind == "turning_stalled") j["free_manoeuvre"]["indices_refused"] = text;
     }
     if (manoeuvre_type(s) == "straight" || manoeuvre_type(s) == "backing") {
         // Lindqvist (1989) for the same hull angles and ice (docs/terry_fox.md §5.1); straight ahead only.
@@ -878,12 +970,13 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
     for (int w = 0; w < warning_kinds; ++w) j["warnings"][to_string(static_cast<warning>(w))] = r.warnings.count[w];
     // Doubtful input found by the scenario reader (scenario::warnings): its kinds, once each, and the
     // messages (absent when there are none, so other summaries are unchanged).
-    if (!s.warnings.empty()) {
+    if (!s.warnings.empty() || !r.run_warnings.empty()) {
         nlohmann::json notes = nlohmann::json::array();
-        for (const auto& [kind, text] : s.warnings) {
-            j["warnings"][kind] = 1;
-            notes.push_back(text);
-        }
+        for (const auto* list : {&s.warnings, &r.run_warnings})
+            for (const auto& [kind, text] : *list) {
+                j["warnings"][kind] = 1;
+                notes.push_back(text);
+            }
         j["warning_notes"] = std::move(notes);
     }
     // Timing varies run to run; it is the only block that does (determinism tests skip it).

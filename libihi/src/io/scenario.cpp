@@ -111,7 +111,7 @@ void read_condition(io::table_reader& t, ice_def& ice) {
     }
 }
 
-void read_ice(io::table_reader& t, ice_def& ice, bool& open_water) {
+void read_ice(io::table_reader& t, ice_def& ice, bool& open_water, double hull_scale) {
     if (auto ow = t.optional_bool("open_water"); ow && *ow) {
         open_water = true;
         t.finish();  // no other ice key is meaningful (and any other is reported as unknown)
@@ -125,7 +125,9 @@ void read_ice(io::table_reader& t, ice_def& ice, bool& open_water) {
     ice.elastic_modulus = t.number_or("elastic_modulus", {0.0, 20e9, true}, 0.0);
     ice.poisson = t.number_or("poisson", {0.0, 0.5, false, true}, ice.poisson);
     ice.water_density = t.number_or("water_density", {950.0, 1100.0}, ice.water_density);
-    ice.density = t.number_or("density", {700.0, ice.water_density, false, true}, ice.density);
+    // Not given: the hull's water (1000 kg/m^3 for a model, sea water 1025 at full scale).
+    const double rho_w = ice.water_density > 0.0 ? ice.water_density : water_density_for_scale(hull_scale);
+    ice.density = t.number_or("density", {700.0, rho_w, false, true}, ice.density);
     ice.friction = t.number_or("friction", {0.0, 1.0}, ice.friction);
     read_condition(t, ice);
     t.finish();
@@ -306,7 +308,20 @@ void apply_override(toml::table& root, const std::string& path, const std::strin
 
 scenario load_scenario(const std::string& path) { return load_scenario(path, {}); }
 
+namespace {
+scenario read_scenario(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides);
+}  // namespace
+
 scenario load_scenario(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides) {
+    io::input_file_log log;  // every file the scenario names (scenario::input_files)
+    scenario s = read_scenario(path, overrides);
+    s.input_files = std::move(log.files);
+    return s;
+}
+
+namespace {
+
+scenario read_scenario(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides) {
     toml::table root = io::parse_toml_file(path);
     for (const auto& [key, value] : overrides) apply_override(root, path, key, value);
     io::table_reader r(root, path, "");
@@ -332,7 +347,7 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
         ship.finish();
     }
     // [ice]
-    if (auto ice = r.optional_table("ice")) read_ice(*ice, s.model.ice, s.model.open_water);
+    if (auto ice = r.optional_table("ice")) read_ice(*ice, s.model.ice, s.model.open_water, s.model.hull.scale);
     // [options]
     if (auto opt = r.optional_table("options")) read_options(*opt, s.model.options);
     // [channel]
@@ -377,7 +392,11 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
             ice.shear_strength = w.number_or("shear_strength", {0.0, 5e6, true}, ice.shear_strength);
             ice.elastic_modulus = w.number_or("elastic_modulus", {0.0, 20e9, true}, ice.elastic_modulus);
             ice.poisson = w.number_or("poisson", {0.0, 0.5, false, true}, ice.poisson);
-            ice.density = w.number_or("density", {700.0, ice.water_density, false, true}, ice.density);
+            ice.density = w.number_or(
+                "density",
+                {700.0, ice.water_density > 0.0 ? ice.water_density : water_density_for_scale(s.model.hull.scale),
+                 false, true},
+                ice.density);
             ice.friction = w.number_or("friction", {0.0, 1.0}, ice.friction);
             read_condition(w, ice);
             w.finish();
@@ -392,7 +411,9 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
                 interp = *i == "nearest" ? ice_interpolation::nearest : ice_interpolation::bilinear;
             g->finish();
             try {
-                s.model.ice_grid = load_ice_grid(file, s.model.ice);
+                ice_def bg = s.model.ice;  // the density column's bound: the water the hull floats in
+                if (bg.water_density == 0.0) bg.water_density = water_density_for_scale(s.model.hull.scale);
+                s.model.ice_grid = load_ice_grid(file, bg);
             } catch (const error& e) {
                 if (!e.site().file.empty()) throw;  // names the grid file, line and column
                 g->fail_node(*g->raw().get("file"), "file", e.what());
@@ -646,6 +667,8 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
     }
     return s;
 }
+
+}  // namespace
 
 std::string manoeuvre_type(const scenario& s) {
     if (s.free) return s.free->law ? s.free->law->type() : "host_controls";

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
@@ -181,6 +183,7 @@ sweep_def load_sweep(const std::string& path) {
     const toml::table root = io::parse_toml_file(path);
     io::table_reader r(root, path, "");
     sweep_def def;
+    def.path = path;
     const std::string base = r.string("base");
     const fs::path bp = fs::path(base).is_absolute() ? fs::path(base) : fs::path(path).parent_path() / base;
     if (!fs::exists(bp)) r.fail_node(*root.get("base"), "base", "file not found: " + bp.string());
@@ -196,7 +199,8 @@ sweep_def load_sweep(const std::string& path) {
         for (const auto& [key, node] : entries) {
             const toml::array* a = node->as_array();
             if (!a || a->empty()) grid->fail_node(*node, key, "expected a non-empty array of values");
-            sweep_axis axis{key, {}};
+            sweep_axis axis{
+                key, {}, static_cast<int>(node->source().begin.line), static_cast<int>(node->source().begin.column)};
             for (const auto& v : *a) axis.values.push_back(node_text(*grid, v, key));
             def.grid.push_back(std::move(axis));
         }
@@ -215,6 +219,8 @@ sweep_def load_sweep(const std::string& path) {
             const toml::node* found = nullptr;
             sweep_distribution dist;
             dist.key = key;
+            dist.line = static_cast<int>(node->source().begin.line);
+            dist.column = static_cast<int>(node->source().begin.column);
             if (d && d->size() == 1 && d->contains("uniform")) {
                 found = d->get("uniform");
                 dist.type = sweep_distribution::kind::uniform;
@@ -240,6 +246,118 @@ sweep_def load_sweep(const std::string& path) {
         throw error(errc::invalid_input, path + ": " + e.what());
     }
     return def;
+}
+
+namespace {
+
+bool starts_with(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+
+// The table part of a dotted key ("manoeuvre" of "manoeuvre.speed"; "" for a top-level key).
+std::string parent_of(const std::string& key) {
+    const std::size_t dot = key.rfind('.');
+    return dot == std::string::npos ? std::string() : key.substr(0, dot);
+}
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw error(errc::io_error, path + ": cannot open file");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+std::string fnv1a64(const std::string& bytes) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 0x100000001b3ull;
+    }
+    return fmt::format("{:016x}", h);
+}
+
+}  // namespace
+
+void check_sweep_keys(const sweep_def& def, const sweep_case& first) {
+    struct key_at {
+        std::string key;
+        int line, column;
+    };
+    std::vector<key_at> keys;
+    const char* table = def.grid.empty() ? "samples" : "grid";
+    for (const auto& a : def.grid) keys.push_back({a.key, a.line, a.column});
+    for (const auto& d : def.random) keys.push_back({d.key, d.line, d.column});
+    try {
+        (void)load_scenario(def.base, first.overrides());
+    } catch (const error& e) {
+        if (e.code() != errc::invalid_input) return;  // not a key problem: the case itself will fail
+        const std::string problem = e.problem(), what = e.what();
+        const key_at* bad = nullptr;
+        std::string why;
+        for (const auto& k : keys) {
+            const bool unknown =
+                starts_with(problem, "unknown key") &&
+                (e.key() == k.key || starts_with(k.key, e.key() + ".") || starts_with(e.key(), k.key + "."));
+            const bool not_table = what.find(fmt::format("override key '{}'", k.key)) != std::string::npos &&
+                                   what.find("is not a table") != std::string::npos;
+            // A key the base gives in another form (speed and speed_kn, x_deg and x_rad): both are
+            // in the key's own table, and the problem says so whatever the value.
+            const bool twice = problem.find("given twice") != std::string::npos && !e.key().empty() &&
+                               parent_of(e.key()) == parent_of(k.key);
+            if (unknown || not_table || twice) {
+                bad = &k;
+                why = twice ? fmt::format("the base scenario {} already gives it in another form: {}", def.base, what)
+                      : not_table ? fmt::format("not a key of the scenario: {}", what)
+                                  : fmt::format("not a key of the scenario: {}", problem);
+                break;
+            }
+        }
+        if (!bad) return;
+        error_site at;
+        at.file = def.path;
+        at.line = bad->line;
+        at.column = bad->column;
+        at.key = std::string(table) + "." + bad->key;
+        at.problem = why;
+        const std::string where = def.path.empty() ? std::string("sweep")
+                                  : bad->line > 0  ? fmt::format("{}:{}:{}", def.path, bad->line, bad->column)
+                                                   : def.path;
+        throw error(errc::invalid_input, fmt::format("{}: {}: {}", where, at.key, why), at);
+    }
+}
+
+std::vector<sweep_input> sweep_inputs(const sweep_def& def, const sweep_case& first) {
+    std::vector<sweep_input> out;
+    std::set<std::string> seen;
+    auto add = [&](const std::string& p) {
+        const std::string abs = fs::absolute(p).lexically_normal().string();
+        if (!seen.insert(abs).second) return;
+        out.push_back({abs, fnv1a64(read_bytes(p))});
+    };
+    if (!def.path.empty()) add(def.path);
+    add(def.base);
+    // The files the base names (with the first case's values: a swept file name counts as named).
+    std::vector<std::string> named;
+    try {
+        named = load_scenario(def.base, first.overrides()).input_files;
+    } catch (const error&) {
+        try {
+            named = load_scenario(def.base).input_files;  // the case fails on its own; the base's files still count
+        } catch (const error&) {
+            // the base does not load: every case fails with that error, and the base's bytes are covered
+        }
+    }
+    for (const auto& f : named) add(f);
+    // A swept file name (e.g. ship.hull = ["a.toml", "b.toml"]): every value that names a file
+    // beside the base counts, not only the first case's.
+    const fs::path base_dir = fs::path(def.base).parent_path();
+    for (const auto& a : def.grid)
+        for (const auto& v : a.values) {
+            if (v.size() < 2 || v.front() != '"') continue;
+            const fs::path p = fs::path(cell_text(v)).is_absolute() ? fs::path(cell_text(v)) : base_dir / cell_text(v);
+            std::error_code ec;
+            if (fs::is_regular_file(p, ec)) add(p.string());
+        }
+    return out;
 }
 
 std::vector<std::pair<std::string, double>> summary_columns(const run_result& r) {

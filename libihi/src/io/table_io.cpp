@@ -327,7 +327,8 @@ ice_grid_def load_ice_grid(const std::string& path, const ice_def& background) {
                 r.y = v;
             else {
                 const grid_column& g = *cols[c - 2];
-                const double hi = g.field == &ice_def::density ? background.water_density : g.hi;
+                const double rho_w = background.water_density > 0.0 ? background.water_density : 1000.0;
+                const double hi = g.field == &ice_def::density ? rho_w : g.hi;
                 const bool ok = (g.lo_open ? v > g.lo : v >= g.lo) && (g.hi_open ? v < hi : v <= hi);
                 if (!ok)
                     fail(ln, fmt::format("column {} ({}): {:g} is out of range (allowed: {}{:g}, {:g}{})", c + 1,

@@ -27,6 +27,13 @@ std::string cannot_open(const std::string& path, const std::string& what) {
     return msg;
 }
 
+namespace {
+thread_local input_file_log* current_input_log = nullptr;
+}  // namespace
+
+input_file_log::input_file_log() : outer_(current_input_log) { current_input_log = this; }
+input_file_log::~input_file_log() { current_input_log = outer_; }
+
 std::string input_file(table_reader& t, const std::string& key, const std::string& base) {
     namespace fs = std::filesystem;
     const std::string file = t.string(key);
@@ -43,6 +50,7 @@ std::string input_file(table_reader& t, const std::string& key, const std::strin
         }
         t.fail_node(*t.raw().get(key), key, why);
     }
+    if (current_input_log) current_input_log->files.push_back(p.lexically_normal().string());
     return p.lexically_normal().string();
 }
 
@@ -74,6 +82,8 @@ void fail_at(const std::string& file, const toml::source_region& where, const st
     at.problem = problem;
     if (where.path && *where.path != file)
         throw error(errc::invalid_input, fmt::format("{}: {}: {}", *where.path, key, problem), at);
+    if (where.begin.line == 0)  // a node without a place (a table an override created)
+        throw error(errc::invalid_input, fmt::format("{}: {}: {}", file, key, problem), at);
     at.line = static_cast<int>(where.begin.line);
     at.column = static_cast<int>(where.begin.column);
     throw error(errc::invalid_input,
@@ -262,7 +272,9 @@ void table_reader::finish() const {
     for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
     for (const auto& [k, v] : *table_) {
         const std::string key(k.str());
-        if (!used_.count(key)) fail_at(file_, k.source(), qualified(key), "unknown key (allowed: " + allowed + ")");
+        // An override's key has no place in the file; its value names the override (fail_at).
+        const toml::source_region& where = k.source().begin.line > 0 ? k.source() : v.source();
+        if (!used_.count(key)) fail_at(file_, where, qualified(key), "unknown key (allowed: " + allowed + ")");
     }
 }
 

@@ -80,7 +80,23 @@ private:
 /// The file named by string key `key` of `t`, relative to `base` (the directory of t's file) unless
 /// absolute; fails at the key, saying what a relative path was resolved against, if it does not
 /// exist. Returns the normalised path.
+/// While an input_file_log lives, every path input_file() returns on this thread is appended
+/// to it (load_scenario: scenario::input_files, the files a sweep's fingerprint covers).
 std::string input_file(table_reader& t, const std::string& key, const std::string& base);
+
+/// Records the files input_file() resolves on this thread during its lifetime (innermost log
+/// only; logs nest).
+class input_file_log {
+public:
+    input_file_log();
+    ~input_file_log();
+    input_file_log(const input_file_log&) = delete;
+    input_file_log& operator=(const input_file_log&) = delete;
+    std::vector<std::string> files;
+
+private:
+    input_file_log* outer_;
+};
 
 /// Reads a number from an array element (integer or float), checking finiteness.
 double array_number(const table_reader& r, const toml::node& node, const std::string& key);

@@ -79,7 +79,7 @@ typedef struct ihi_ice {
     double elastic_modulus;    /* E [Pa]; 0 = from the preset */
     double poisson;            /* nu [-] */
     double density;            /* rho_i [kg/m^3] */
-    double water_density;      /* rho_w [kg/m^3] */
+    double water_density;      /* rho_w [kg/m^3]; 0 = from the hull's scale: 1000 model, 1025 full scale */
     double friction;           /* hull-ice mu [-]; -1 = from the preset */
     int32_t preset;            /* ihi_ice_preset */
     uint32_t cookie_;
