@@ -112,7 +112,18 @@ std::string background_only(const ihi::scenario& s) {
     std::vector<std::string> parts;
     if (!s.model.ice_regions.empty()) parts.push_back(fmt::format("{} region(s) of their own ice", s.model.ice_regions.size()));
     if (!s.model.ice_grid.empty() || s.model.ice_random.enabled) parts.push_back("a gridded or random ice field");
-    if (!c.existing.empty()) parts.push_back(fmt::format("{} polygon(s) of open water from t = 0", c.existing.size()));
+    if (!c.existing.empty()) {
+        // What the open water at t = 0 is, not how many pieces it is built from.
+        std::vector<std::string> what;
+        if (!s.channel_source.track.empty())
+            what.push_back(fmt::format("an existing channel {:g} m wide along a track of {} point(s)",
+                                       s.channel_source.width, s.channel_source.track.size()));
+        if (!s.channel_source.file.empty()) what.push_back("the existing channel of " + s.channel_source.file);
+        if (what.empty()) what.push_back("open water from t = 0 (leads, polynyas)");
+        std::string w;
+        for (std::size_t i = 0; i < what.size(); ++i) w += (i ? " and " : "") + what[i];
+        parts.push_back(w);
+    }
     if (!c.ice_edge.empty()) parts.push_back("an ice edge polyline");
     std::string out;
     for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? ", " : "") + parts[i];

@@ -339,6 +339,12 @@ int run_validate(const validate_options& o, const std::atomic<bool>* cancel) {
         throw ihi::error(ihi::errc::invalid_input, fmt::format("--samples: {} is out of range (allowed: 1 .. 100000)", o.samples));
     if (o.samples == 0 && !o.uncertainty.empty())
         throw ihi::error(ihi::errc::invalid_input, "--uncertainty: needs --samples N (N >= 1)");
+    // Nearest-rank P5 and P95 of fewer than 20 samples are the smallest and the largest sample.
+    if (o.samples > 0 && o.samples < 20)
+        fmt::print(stderr,
+                   "ihi validate: warning: --samples {}: with fewer than 20 samples per case the P5 and P95 bands are "
+                   "the extremes of the samples (nearest rank), not estimates of the 5 % and 95 % points\n",
+                   o.samples);
     matrix mx = load_matrix(o);
     // Never replace anything but an earlier `ihi validate` output (or shard); write into a hidden sibling.
     ihi::output_directory staging(o.out, shard.count ? "shard.json" : "results.json",

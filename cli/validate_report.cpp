@@ -242,10 +242,15 @@ std::string report_html(const validate_options& o, const case_index& ix, const c
     }
     if (!bd.empty()) {
         const auto& first = bd.begin()->second;
-        h += fmt::format("<h2>Uncertainty bands</h2>\n<p>{} Monte-Carlo samples per case (seed {}{}): the inputs drawn from their "
-                         "uncertainties (validation/README.md, \"Uncertainty bands\"), each sample a whole run; P5 / P50 / P95 of the "
-                         "steady-window means (nearest rank). The figures draw the P5–P95 band (shaded) and P50 (dotted).</p>\n",
-                         first.n, o.seed, o.uncertainty.empty() ? ", default uncertainties" : ", uncertainties from <code>" + html_escape(o.uncertainty) + "</code>");
+        h += fmt::format(
+            "<h2>Uncertainty bands</h2>\n<p>{} Monte-Carlo samples per case (seed {}{}): the inputs drawn from their "
+            "uncertainties (validation/README.md, \"Uncertainty bands\"), each sample a whole run; P5 / P50 / P95 of "
+            "the "
+            "steady-window means (nearest rank{}). The figures draw the P5–P95 band (shaded) and P50 (dotted).</p>\n",
+            first.n, o.seed,
+            o.uncertainty.empty() ? ", default uncertainties"
+                                  : ", uncertainties from <code>" + html_escape(o.uncertainty) + "</code>",
+            first.n < 20 ? "; with fewer than 20 samples P5 and P95 are the smallest and the largest sample" : "");
         h += "<table><tr><th class=l>case</th><th>X nominal [N]</th><th>X P5 / P50 / P95 [N]</th><th>Y nominal [N]</th><th>Y P5 / P50 / P95 "
              "[N]</th><th>N nominal [N m]</th><th>N P5 / P50 / P95 [N m]</th></tr>\n";
         for (const auto& [id, b] : bd) {

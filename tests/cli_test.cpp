@@ -891,12 +891,14 @@ TEST(CliNaval, IceFieldRunsEchoTheirSourcesAndWarn) {
                              "ice_edge_m = [[-3.0, -5.0], [-3.0, 5.0]]\n";
     const result r = run("run " + second.string() + " -o " + (dir / "second").string());
     ASSERT_EQ(r.code, 0) << r.output;
-    for (const char* k : {"polygon(s) of open water from t = 0, an ice edge polyline: the line above is the background "
-                          "[ice] only",
-                          "note       Lindqvist uses the background [ice] only",
-                          "ihi: warning: ice_field.ice_edge_m: the ray of the initial heading from the start (0, 0) does "
-                          "not meet the edge",
-                          "ihi: warning: output.steady_from: the default window starts at 1.5 L / V"})
+    // What the open water at t = 0 is (a track and a file), not how many polygons it is built from.
+    for (const char* k :
+         {"an existing channel 1.5 m wide along a track of 2 point(s) and the existing channel of "
+          "first/channel.json, an ice edge polyline: the line above is the background [ice] only",
+          "note       Lindqvist uses the background [ice] only",
+          "ihi: warning: ice_field.ice_edge_m: the ray of the initial heading from the start (0, 0) does "
+          "not meet the edge",
+          "ihi: warning: output.steady_from: the default window starts at 1.5 L / V"})
         EXPECT_NE(r.output.find(k), std::string::npos) << k << "\n" << r.output;
     const nlohmann::json j = nlohmann::json::parse(slurp(dir / "second" / "summary.json"));
     const nlohmann::json& ec = j["ice_field"]["existing_channel"];

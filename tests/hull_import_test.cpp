@@ -396,6 +396,22 @@ TEST(HullImportBadGeometry, ScaleRatioIsNoUnitConversion) {
     EXPECT_NEAR(import_hull_mesh(box_file(dir, 100, 20, 10), o).hull.length, 2.0, 1e-12);
 }
 
+TEST(HullImport, AFlippedFaceIsReorientedWithAWarning) {
+    // The 10 m box with its deck quad written the other way round: the import turns it to match
+    // its neighbours (the hull is the same as the clean box's) and says so. Quads are fanned into
+    // two triangles each, so one flipped quad is 2 of 12 triangles.
+    const fs::path dir = test::test_dir("flipped");
+    std::vector<pt> v;
+    std::vector<std::vector<std::size_t>> f;
+    add_box(v, f, 10, 2, 2);
+    std::reverse(f[1].begin(), f[1].end());
+    const hull_import_result r = import_hull_mesh(write_off(dir / "flipped.off", v, f), at(1.0));
+    ASSERT_EQ(r.warnings.size(), 1u);
+    expect_has(r.warnings[0], "2 of 12 face(s) faced the other way from their neighbours and were re-oriented");
+    EXPECT_NEAR(r.volume, 20.0, 1e-9);
+    EXPECT_TRUE(import_hull_mesh(box_file(dir), at(1.0)).warnings.empty()) << "the clean box: no warning";
+}
+
 TEST(HullImportBadGeometry, SuspiciousLengthIsAWarning) {
     // A 0.2 m box (a model in decimetres?) imports, with a warning that names the length read.
     const fs::path dir = test::test_dir("warn_units");

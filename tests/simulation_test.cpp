@@ -700,3 +700,66 @@ TEST(ChannelUpdate, HullMovesAtLeastTheFloorBetweenUpdatesAtFineSegments) {
     EXPECT_GE(least, floor_m * (1.0 - 1e-9));
     EXPECT_EQ(updates, 200);  // one step in three over 600 steps (3 x 3.07 mm >= 7.52 mm > 2 x 3.07 mm)
 }
+
+TEST(RunStatistics, PercentilesResultantAndNamedWindows) {
+    // Straight ahead at 0.3 m/s: the total surge load is negative, so its 5th percentile is its
+    // largest magnitude and p5 <= mean <= p95. The resultant |F| = hypot(X, Y) >= |X| at every step,
+    // so its mean >= |mean X|; the mean load points astern (body direction 180 deg, Y ~ 0; the
+    // heading is 0, so the earth direction is the same).
+    scenario s = test::straight_scenario(0.3, 30.0, 15.0);
+    s.output.windows = {{"steady_copy", 15.0, 30.0}, {"early", 5.0, 15.0}, {"late", 15.0, 22.5}, {"later", 22.5, 30.0}};
+    const run_result r = run_scenario(s);
+    const load_stats& X = r.total.X;
+    // (the mean line load has little variance straight ahead: allow rounding)
+    EXPECT_LE(X.p5, X.mean + 1e-9 * std::abs(X.mean));
+    EXPECT_LE(X.mean, X.p95 + 1e-9 * std::abs(X.mean));
+    EXPECT_LE(X.min, X.p5);
+    EXPECT_GE(r.resultant.magnitude.mean, std::abs(X.mean) * (1.0 - 1e-12));
+    EXPECT_NEAR(std::abs(r.resultant.dir_body_deg), 180.0, 0.5);
+    EXPECT_NEAR(std::abs(r.resultant.dir_earth_deg), 180.0, 0.5);
+    ASSERT_EQ(r.windows.size(), 4u);
+    // A named window equal to the steady window has the steady window's statistics bit for bit.
+    const window_stats& copy = r.windows[0];
+    EXPECT_EQ(copy.name, "steady_copy");
+    EXPECT_EQ(copy.total.X.mean, X.mean);
+    EXPECT_EQ(copy.total.X.p5, X.p5);
+    EXPECT_EQ(copy.total.Y.p95, r.total.Y.p95);
+    EXPECT_EQ(copy.breaking.N.std, r.breaking.N.std);
+    EXPECT_EQ(copy.resultant.magnitude.mean, r.resultant.magnitude.mean);
+    // Two halves of the window: their step counts add up to the whole's, and the whole's mean is
+    // their count-weighted mean (to rounding).
+    const window_stats &a = r.windows[2], &b = r.windows[3];
+    EXPECT_EQ(a.samples + b.samples, copy.samples + 1);  // t = 22.5 s belongs to both (closed windows)
+    const double dt = s.model.dt;
+    EXPECT_EQ(copy.samples, static_cast<std::size_t>(std::llround(15.0 / dt)) + 1);  // both ends: 15 s / dt + 1
+    const double joint =
+        (a.total.X.mean * static_cast<double>(a.samples) + b.total.X.mean * static_cast<double>(b.samples)) /
+        static_cast<double>(a.samples + b.samples);
+    EXPECT_NEAR(joint, X.mean, 0.02 * std::abs(X.mean));
+    // A window before the steady window (the bow entering the ice) exists and differs.
+    EXPECT_GT(r.windows[1].samples, 0u);
+    EXPECT_NE(r.windows[1].total.X.mean, X.mean);
+}
+
+TEST(RunStatistics, ChannelWidthLeavesOutTheOpenWaterAtTheStart) {
+    // The stationary ship in ice drifting onto its bow starts in the open water before the ice
+    // edge: there the cross-section spans the open-water box (15 m for a 0.8 m beam), which is no
+    // channel. Those samples are left out (and counted); every width written is the cut channel's,
+    // within 5 % of the beam B = 0.8028 m (the straight channel is the swept waterline).
+    const scenario s = load_scenario(test::source_path("validation/ice_field/stationary_drift_v030.toml"));
+    const fs::path dir = test::test_dir("sd");
+    run_scenario_to_directory(s, dir.string());
+    std::ifstream csv(dir / "channel_width.csv");
+    std::string line;
+    std::getline(csv, line);
+    int rows = 0;
+    while (std::getline(csv, line)) {
+        const std::size_t c = line.find(',', line.find(',', line.find(',', line.find(',') + 1) + 1) + 1);
+        const double w = std::stod(line.substr(c + 1));
+        EXPECT_NEAR(w, s.model.hull.beam, 0.05 * s.model.hull.beam) << line;
+        ++rows;
+    }
+    EXPECT_GT(rows, 100);
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+    EXPECT_GT(j["channel"]["width_samples_left_out"].get<int>(), 10);
+}

@@ -380,8 +380,13 @@ hull_import_result import_hull_surface(const tri_surface& source, const std::str
     if (const double unit = length_unit_m(o.units); unit != 1.0)  // to metres, once, before anything else
         for (auto& p : s.points)
             for (double& c : p) c *= unit;
-    geometry::check_and_orient(s, where);
+    const std::size_t flipped = geometry::check_and_orient(s, where);
     hull_import_result res;
+    if (flipped > 0)
+        res.warnings.push_back(
+            fmt::format("{} of {} face(s) faced the other way from their neighbours and were "
+                        "re-oriented (check the mesh's normals in the design tool)",
+                        flipped, source.triangles.size()));
     res.triangles = s.triangles.size();
     // Placement (CONVENTIONS.md): the source frame is x forward, y to port, z up. The water plane
     // passes through P_ref = (x_ref, 0, z_keel + T), x_ref the middle of the source's x extent,

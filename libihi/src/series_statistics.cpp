@@ -61,10 +61,12 @@ series_statistics window_statistics(std::size_t channels, std::size_t n, double 
             out.stats[c].mean_se = std::sqrt(v / static_cast<double>(B - 1) / static_cast<double>(B));
         }
     const std::vector<double> p95 = exact_quantiles(channels, n, 0.95, first_n);
+    const std::vector<double> p5 = exact_quantiles(channels, n, 0.05, first_n);
     for (std::size_t c = 0; c < channels; ++c) {
         load_stats& s = out.stats[c];
         s.std = std::sqrt(ss[c] / static_cast<double>(n));
         s.p95 = p95[c];
+        s.p5 = p5[c];
         s.min = lo[c];
         s.max = hi[c];
         const double scale = std::max(std::abs(lo[c]), std::abs(hi[c]));

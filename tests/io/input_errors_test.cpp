@@ -58,52 +58,118 @@ TEST(InputErrors, ScenarioCasesNameFileLineAndKey) {
     const std::string g = with_hull(good_scenario);
     const std::vector<bad_case> cases{
         {"missing key", replace(g, "duration = 40.0\n", ""), ":6:1: manoeuvre.duration: missing required key"},
-        {"unknown key", replace(g, "thickness = 0.040", "thicknes = 0.040"), ":4:1: ice.thicknes: unknown key (allowed: condition, crushing_strength, density, elastic_modulus, flexural_strength, friction, open_water, poisson, preset, shear_strength, thickness, water_density)"},
-        {"negative thickness", replace(g, "thickness = 0.040", "thickness = -0.040"), ":4:13: ice.thickness: -0.04 is out of range (allowed: (0, 5])"},
-        {"nan", replace(g, "flexural_strength = 31.5e3", "flexural_strength = nan"), ":5:21: ice.flexural_strength: not a finite number"},
+        {"unknown key", replace(g, "thickness = 0.040", "thicknes = 0.040"),
+         ":4:1: ice.thicknes: unknown key (allowed: condition, crushing_strength, density, elastic_modulus, "
+         "flexural_strength, friction, open_water, poisson, preset, shear_strength, thickness, water_density)"},
+        {"negative thickness", replace(g, "thickness = 0.040", "thickness = -0.040"),
+         ":4:13: ice.thickness: -0.04 is out of range (allowed: (0, 5])"},
+        {"nan", replace(g, "flexural_strength = 31.5e3", "flexural_strength = nan"),
+         ":5:21: ice.flexural_strength: not a finite number"},
         {"wrong type", replace(g, "speed = 0.3", "speed = \"fast\""), ":8:9: manoeuvre.speed: expected a number"},
-        {"bad choice", replace(g, "type = \"straight\"", "type = \"zigzog\""), ":7:8: manoeuvre.type: 'zigzog' is not a valid choice (allowed: straight, backing, constant_radius, pure_sway, pure_yaw, star, table, sequence, stationary; free: turning_circle, zigzag, self_propelled, controls)"},
-        {"free manoeuvre without dynamics", replace(g, "type = \"straight\"", "type = \"zigzag\""), ":7:8: manoeuvre.type: 'zigzag' is a free manoeuvre and needs [ship] dynamics = FILE (hulls/README.md)"},
+        {"bad choice", replace(g, "type = \"straight\"", "type = \"zigzog\""),
+         ":7:8: manoeuvre.type: 'zigzog' is not a valid choice (allowed: straight, backing, constant_radius, "
+         "pure_sway, pure_yaw, star, table, sequence, stationary; free: turning_circle, zigzag, self_propelled, "
+         "controls)"},
+        {"free manoeuvre without dynamics", replace(g, "type = \"straight\"", "type = \"zigzag\""),
+         ":7:8: manoeuvre.type: 'zigzag' is a free manoeuvre and needs [ship] dynamics = FILE (hulls/README.md)"},
         {"missing table", replace(g, "[simulation]\ndt = 0.01\n", ""), ":1:1: simulation: missing required table"},
         {"dt too large", replace(g, "dt = 0.01", "dt = 1.0"), ":10:1: simulation.dt: dt = 1 s moves the hull"},
-        {"no steady window", replace(g, "duration = 40.0", "duration = 5.0"), ":6:1: manoeuvre.duration: 5 s leaves no steady window"},
+        {"no steady window", replace(g, "duration = 40.0", "duration = 5.0"),
+         ":9:12: manoeuvre.duration: 5 s leaves no steady window"},
         {"syntax", replace(g, "dt = 0.01", "dt = = 0.01"), ":11:6: syntax"},
         {"unknown option", g + "[options]\nsegmnets_per_side = 50\n", ":13:1: options.segmnets_per_side: unknown key"},
-        {"speed twice", replace(g, "speed = 0.3", "speed = 0.3\nspeed_kn = 1.0"), ":9:12: manoeuvre.speed_kn: speed given twice"},
-        {"density above water", replace(g, "flexural_strength = 31.5e3", "flexural_strength = 31.5e3\ndensity = 1000.0"), ":6:11: ice.density: 1000 is out of range (allowed: [700, 1000))"},
-        {"hull missing", replace(g, test::source_path("hulls/terry_fox_model.toml"), "nope.toml"), ":2:8: ship.hull: file not found"},
-        {"unknown top-level table", g + "[oputput]\nsteady_from = 10\n", ":12:2: oputput: unknown key (allowed: channel, description, ice, ice_field, manoeuvre, name, options, output, ship, simulation)"},
-        {"poisson 0.5", replace(g, "thickness = 0.040", "thickness = 0.040\npoisson = 0.5"), ":5:11: ice.poisson: 0.5 is out of range (allowed: [0, 0.5))"},
-        {"water density", replace(g, "thickness = 0.040", "thickness = 0.040\nwater_density = 900"), ":5:17: ice.water_density: 900 is out of range (allowed: [950, 1100])"},
-        {"friction", replace(g, "thickness = 0.040", "thickness = 0.040\nfriction = 2.0"), ":5:12: ice.friction: 2 is out of range (allowed: [0, 1])"},
-        {"elastic modulus zero", replace(g, "thickness = 0.040", "thickness = 0.040\nelastic_modulus = 0"), ":5:19: ice.elastic_modulus: 0 is out of range (allowed: (0, 2e+10])"},
-        {"crushing negative", replace(g, "thickness = 0.040", "thickness = 0.040\ncrushing_strength = -1e3"), ":5:21: ice.crushing_strength: -1000 is out of range"},
-        {"thickness too large", replace(g, "thickness = 0.040", "thickness = 7.0"), ":4:13: ice.thickness: 7 is out of range (allowed: (0, 5])"},
-        {"radius zero", replace(g, "type = \"straight\"", "type = \"constant_radius\"\nradius = 0.0"), ":8:10: manoeuvre.radius: 0 is out of range (allowed: (0, 1e+06])"},
-        {"radius missing", replace(g, "type = \"straight\"", "type = \"constant_radius\""), ":6:1: manoeuvre.radius: missing required key"},
-        {"drift too large", replace(g, "type = \"straight\"", "type = \"constant_radius\"\nradius = 10.0\ndrift_deg = 95.0"), ":9:13: manoeuvre.drift_deg: 95 is out of range (allowed: [-89, 89])"},
-        {"turn direction", replace(g, "type = \"straight\"", "type = \"constant_radius\"\nradius = 10.0\nturn = \"left\""), ":9:8: manoeuvre.turn: 'left' is not a valid choice (allowed: starboard, port)"},
-        {"amplitude negative", replace(g, "type = \"straight\"", "type = \"pure_sway\"\namplitude = -1.0\nperiod = 200.0"), ":8:13: manoeuvre.amplitude: -1 is out of range (allowed: [0, 10000])"},
-        {"period zero", replace(g, "type = \"straight\"", "type = \"pure_yaw\"\namplitude = 1.0\nperiod = 0.0"), ":9:10: manoeuvre.period: 0 is out of range (allowed: (0, 1e+06])"},
-        {"star legs", replace(g, "type = \"straight\"", "type = \"star\"\nleg_duration = 30.0\nlegs = 0"), ":9:8: manoeuvre.legs: 0 is out of range (allowed: integer in [1, 1000])"},
-        {"star ramp", replace(g, "type = \"straight\"", "type = \"star\"\nleg_duration = 3.0\nramp = 2.0"), ":9:8: manoeuvre.ramp: 2 s is more than half a leg (3 s)"},
-        {"table file missing", replace(g, "type = \"straight\"\nspeed = 0.3", "type = \"table\"\nfile = \"none.csv\""), ":8:8: manoeuvre.file: file not found"},
-        {"leg duration", replace(g, "type = \"straight\"\nspeed = 0.3\nduration = 40.0\n", "duration = 40.0\ntype = \"sequence\"\n[[manoeuvre.leg]]\ntype = \"straight\"\nspeed = 0.3\nduration = -5.0\n"), ":12:12: manoeuvre.leg[1].duration: -5 is out of range (allowed: (0, 1e+07])"},
-        {"segments", g + "[options]\nsegments_per_side = 2\n", ":13:21: options.segments_per_side: 2 is out of range (allowed: integer in [4, 4000])"},
-        {"breaking factor", g + "[options]\nbreaking_factor = -1\n", ":13:19: options.breaking_factor: -1 is out of range (allowed: [0, 100])"},
-        {"update distance", g + "[options]\nchannel_update_distance = 20\n", ":13:27: options.channel_update_distance: 20 is out of range (allowed: [0, 10])"},
-        {"update floor", g + "[options]\nchannel_update_min_distance = 0.5\n", ":13:31: options.channel_update_min_distance: 0.5 is out of range (allowed: [0, 0.1])"},
-        {"contact tolerance", g + "[options]\ncontact_tolerance = 0\n", ":13:21: options.contact_tolerance: 0 is out of range (allowed: [1e-09, 0.1])"},
-        {"bad option choice", g + "[options]\nturning_drag = \"quadratic\"\n", ":13:16: options.turning_drag: 'quadratic' is not a valid choice (allowed: moment_consistent, literal_0_1675)"},
-        {"option wrong type", g + "[options]\nbreaking = \"yes\"\n", ":13:12: options.breaking: expected true or false"},
-        {"edge gap", g + "[channel]\nedge_gap = -1.0\n", ":13:12: channel.edge_gap: -1 is out of range (allowed: [0, 10000])"},
-        {"open water extent", g + "[channel]\nopen_water_extent = 0.5\n", ":13:21: channel.open_water_extent: 0.5 is out of range (allowed: [1, 100])"},
-        {"steady after end", g + "[output]\nsteady_from = 50.0\n", ":13:15: output.steady_from: 50 s is not before the end of the run"},
-        {"timeseries every", g + "[output]\ntimeseries_every = 0\n", ":13:20: output.timeseries_every: 0 is out of range (allowed: integer in [1, 1000000])"},
-        {"snapshot negative", g + "[output]\nsnapshot_every = -1.0\n", ":13:18: output.snapshot_every: -1 is out of range (allowed: [0, 1e+07])"},
+        {"speed twice", replace(g, "speed = 0.3", "speed = 0.3\nspeed_kn = 1.0"),
+         ":9:12: manoeuvre.speed_kn: speed given twice"},
+        {"density above water",
+         replace(g, "flexural_strength = 31.5e3", "flexural_strength = 31.5e3\ndensity = 1000.0"),
+         ":6:11: ice.density: 1000 is out of range (allowed: [700, 1000))"},
+        {"hull missing", replace(g, test::source_path("hulls/terry_fox_model.toml"), "nope.toml"),
+         ":2:8: ship.hull: file not found"},
+        {"unknown top-level table", g + "[oputput]\nsteady_from = 10\n",
+         ":12:2: oputput: unknown key (allowed: channel, description, ice, ice_field, manoeuvre, name, options, "
+         "output, ship, simulation)"},
+        {"poisson 0.5", replace(g, "thickness = 0.040", "thickness = 0.040\npoisson = 0.5"),
+         ":5:11: ice.poisson: 0.5 is out of range (allowed: [0, 0.5))"},
+        {"water density", replace(g, "thickness = 0.040", "thickness = 0.040\nwater_density = 900"),
+         ":5:17: ice.water_density: 900 is out of range (allowed: [950, 1100])"},
+        {"friction", replace(g, "thickness = 0.040", "thickness = 0.040\nfriction = 2.0"),
+         ":5:12: ice.friction: 2 is out of range (allowed: [0, 1])"},
+        {"elastic modulus zero", replace(g, "thickness = 0.040", "thickness = 0.040\nelastic_modulus = 0"),
+         ":5:19: ice.elastic_modulus: 0 is out of range (allowed: (0, 2e+10])"},
+        {"crushing negative", replace(g, "thickness = 0.040", "thickness = 0.040\ncrushing_strength = -1e3"),
+         ":5:21: ice.crushing_strength: -1000 is out of range"},
+        {"thickness too large", replace(g, "thickness = 0.040", "thickness = 7.0"),
+         ":4:13: ice.thickness: 7 is out of range (allowed: (0, 5])"},
+        {"radius zero", replace(g, "type = \"straight\"", "type = \"constant_radius\"\nradius = 0.0"),
+         ":8:10: manoeuvre.radius: 0 is out of range (allowed: (0, 1e+06])"},
+        {"radius missing", replace(g, "type = \"straight\"", "type = \"constant_radius\""),
+         ":6:1: manoeuvre.radius: missing required key"},
+        {"drift too large",
+         replace(g, "type = \"straight\"", "type = \"constant_radius\"\nradius = 10.0\ndrift_deg = 95.0"),
+         ":9:13: manoeuvre.drift_deg: 95 is out of range (allowed: [-89, 89])"},
+        {"turn direction",
+         replace(g, "type = \"straight\"", "type = \"constant_radius\"\nradius = 10.0\nturn = \"left\""),
+         ":9:8: manoeuvre.turn: 'left' is not a valid choice (allowed: starboard, port)"},
+        {"amplitude negative",
+         replace(g, "type = \"straight\"", "type = \"pure_sway\"\namplitude = -1.0\nperiod = 200.0"),
+         ":8:13: manoeuvre.amplitude: -1 is out of range (allowed: [0, 10000])"},
+        {"period zero", replace(g, "type = \"straight\"", "type = \"pure_yaw\"\namplitude = 1.0\nperiod = 0.0"),
+         ":9:10: manoeuvre.period: 0 is out of range (allowed: (0, 1e+06])"},
+        {"star legs", replace(g, "type = \"straight\"", "type = \"star\"\nleg_duration = 30.0\nlegs = 0"),
+         ":9:8: manoeuvre.legs: 0 is out of range (allowed: integer in [1, 1000])"},
+        {"star ramp", replace(g, "type = \"straight\"", "type = \"star\"\nleg_duration = 3.0\nramp = 2.0"),
+         ":9:8: manoeuvre.ramp: 2 s is more than half a leg (3 s)"},
+        {"table file missing", replace(g, "type = \"straight\"\nspeed = 0.3", "type = \"table\"\nfile = \"none.csv\""),
+         ":8:8: manoeuvre.file: file not found"},
+        {"leg duration",
+         replace(g, "type = \"straight\"\nspeed = 0.3\nduration = 40.0\n",
+                 "duration = 40.0\ntype = \"sequence\"\n[[manoeuvre.leg]]\ntype = \"straight\"\nspeed = 0.3\nduration "
+                 "= -5.0\n"),
+         ":12:12: manoeuvre.leg[1].duration: -5 is out of range (allowed: (0, 1e+07])"},
+        {"segments", g + "[options]\nsegments_per_side = 2\n",
+         ":13:21: options.segments_per_side: 2 is out of range (allowed: integer in [4, 4000])"},
+        {"breaking factor", g + "[options]\nbreaking_factor = -1\n",
+         ":13:19: options.breaking_factor: -1 is out of range (allowed: [0, 100])"},
+        {"update distance", g + "[options]\nchannel_update_distance = 20\n",
+         ":13:27: options.channel_update_distance: 20 is out of range (allowed: [0, 10])"},
+        {"update floor", g + "[options]\nchannel_update_min_distance = 0.5\n",
+         ":13:31: options.channel_update_min_distance: 0.5 is out of range (allowed: [0, 0.1])"},
+        {"contact tolerance", g + "[options]\ncontact_tolerance = 0\n",
+         ":13:21: options.contact_tolerance: 0 is out of range (allowed: [1e-09, 0.1])"},
+        {"bad option choice", g + "[options]\nturning_drag = \"quadratic\"\n",
+         ":13:16: options.turning_drag: 'quadratic' is not a valid choice (allowed: moment_consistent, "
+         "literal_0_1675)"},
+        {"option wrong type", g + "[options]\nbreaking = \"yes\"\n",
+         ":13:12: options.breaking: expected true or false"},
+        {"edge gap", g + "[channel]\nedge_gap = -1.0\n",
+         ":13:12: channel.edge_gap: -1 is out of range (allowed: [0, 10000])"},
+        {"open water extent", g + "[channel]\nopen_water_extent = 0.5\n",
+         ":13:21: channel.open_water_extent: 0.5 is out of range (allowed: [1, 100])"},
+        {"steady after end", g + "[output]\nsteady_from = 50.0\n",
+         ":13:15: output.steady_from: 50 s is not before the end of the run"},
+        {"timeseries every", g + "[output]\ntimeseries_every = 0\n",
+         ":13:20: output.timeseries_every: 0 is out of range (allowed: integer in [1, 1000000])"},
+        {"snapshot negative", g + "[output]\nsnapshot_every = -1.0\n",
+         ":13:18: output.snapshot_every: -1 is out of range (allowed: [0, 1e+07])"},
         {"dt zero", replace(g, "dt = 0.01", "dt = 0.0"), ":11:6: simulation.dt: 0 is out of range (allowed: (0, 10])"},
-        {"duration inf", replace(g, "duration = 40.0", "duration = inf"), ":9:12: manoeuvre.duration: not a finite number"},
-        {"heading both units", replace(g, "duration = 40.0", "duration = 40.0\nheading_deg = 10\nheading_rad = 0.1"), ":10:15: manoeuvre.heading_deg: given twice"},
+        {"duration inf", replace(g, "duration = 40.0", "duration = inf"),
+         ":9:12: manoeuvre.duration: not a finite number"},
+        {"heading both units", replace(g, "duration = 40.0", "duration = 40.0\nheading_deg = 10\nheading_rad = 0.1"),
+         ":10:15: manoeuvre.heading_deg: given twice"},
+        // A model check reported at its own key and line (not at simulation.dt), and before the
+        // window's duration check.
+        {"region bow tie",
+         g + "[ice_field]\n[[ice_field.region]]\npolygon_m = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]\n",
+         ":14:13: ice_field.region[1].polygon_m: not a simple polygon"},
+        {"region bow tie before the duration",
+         replace(g, "duration = 40.0", "duration = 5.0") +
+             "[ice_field]\n[[ice_field.region]]\npolygon_m = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]\n",
+         ":14:13: ice_field.region[1].polygon_m: not a simple polygon"},
+        {"window after the end", g + "[output]\n[[output.window]]\nfrom_s = 10.0\nto_s = 50.0\n",
+         ":15:8: output.window[1].to_s: to_s = 50 s (allowed: from_s = 10 s < to_s <= manoeuvre.duration = 40 s)"},
+        {"window twice",
+         g + "[output]\n[[output.window]]\nname = \"a\"\nfrom_s = 1.0\n[[output.window]]\nname = \"a\"\nfrom_s = 2.0\n",
+         ":17:8: output.window[2].name: 'a' is given twice"},
     };
     int i = 0;
     for (const auto& c : cases) {
@@ -119,6 +185,39 @@ TEST(InputErrors, ScenarioCasesNameFileLineAndKey) {
             EXPECT_EQ(msg.find('\n'), std::string::npos) << c.what << ": one line";
         }
     }
+}
+
+TEST(ScenarioWarnings, DoubtfulButRunnableInputWarns) {
+    const std::string g = with_hull(good_scenario);
+    auto kinds = [](const scenario& s) {
+        std::string k;
+        for (const auto& [kind, text] : s.warnings) k += kind + ";";
+        return k;
+    };
+    // A region 1 km off a 40 s straight run at 0.3 m/s (12 m of track; L = 1.9 m): never met.
+    const scenario far =
+        load_scenario(write_temp("far.toml", g + "[ice_field]\n[[ice_field.region]]\n"
+                                                 "polygon_m = [[1000.0, 0.0], [1010.0, 0.0], [1010.0, 10.0]]\n"));
+    ASSERT_EQ(kinds(far), "region_not_reached;");
+    EXPECT_NE(far.warnings[0].second.find(":14: ice_field.region[1].polygon_m: the track never comes within"),
+              std::string::npos)
+        << far.warnings[0].second;
+    // A region across the track: no warning.
+    const scenario near = load_scenario(
+        write_temp("near.toml", g + "[ice_field]\n[[ice_field.region]]\n"
+                                    "polygon_m = [[5.0, -5.0], [50.0, -5.0], [50.0, 5.0], [5.0, 5.0]]\n"));
+    EXPECT_EQ(kinds(near), "");
+    // A one-point existing channel track: a disc, not a channel.
+    const scenario one = load_scenario(
+        write_temp("one.toml", g + "[ice_field]\nchannel_track_m = [[5.0, 0.0]]\nchannel_width_m = 1.0\n"));
+    EXPECT_EQ(kinds(one).rfind("channel_track_one_point;", 0), 0u) << kinds(one);
+    // A drift direction outside [0, 360) deg: read modulo 360, with a warning naming the line.
+    const std::string table = write_temp("drift.csv", "t_s,speed_mps,direction_deg\n0,0.1,90\n10,0.1,400\n");
+    const scenario dir = load_scenario(write_temp("dir.toml", g + "[ice_field]\ndrift_table = \"" + table + "\"\n"));
+    ASSERT_EQ(kinds(dir), "drift_direction_range;");
+    EXPECT_NE(dir.warnings[0].second.find("drift.csv:3: direction_deg 400 is outside [0, 360) deg; read as 40 deg"),
+              std::string::npos)
+        << dir.warnings[0].second;
 }
 
 TEST(InputErrors, HullCasesNameFileLineAndKey) {

@@ -33,5 +33,6 @@ TEST(Sweep, OutcomesKeepFailuresInTheirCase) {
     const run_result alone = run_scenario(
         load_scenario(base, {{"manoeuvre.duration", "6"}, {"output.steady_from", "3"}, {"ice.thickness", "0.05"}}));
     EXPECT_EQ(alone.total.X.mean, out[2].result.total.X.mean);
-    EXPECT_EQ(summary_columns(alone).size(), 43u);  // 4 modules x 3 loads x 3 statistics + 7
+    // 4 modules x 3 loads x 4 statistics (mean, std, p5, p95) + 5 of the resultant + 7
+    EXPECT_EQ(summary_columns(alone).size(), 4u * 3u * 4u + 5u + 7u);
 }

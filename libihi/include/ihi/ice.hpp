@@ -102,6 +102,7 @@ void validate_ice_drift(const ice_drift_def& d, const std::string& what = "ice_f
 /// Reads a drift table: CSV with the header `t_s,vx_mps,vy_mps` (earth components) or
 /// `t_s,speed_mps,direction_deg` (the direction the ice moves towards, from the earth x axis
 /// towards y). Errors name the file and line.
-ice_drift_def load_ice_drift_table(const std::string& path);
+/// `warnings` (may be null) gets doubtful but valid rows, e.g. a direction outside [0, 360) deg.
+ice_drift_def load_ice_drift_table(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace ihi

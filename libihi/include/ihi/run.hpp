@@ -26,7 +26,8 @@ struct load_stats {
     /// the load's correlation time. NaN for windows of fewer than 2 B samples.
     double mean_se = std::numeric_limits<double>::quiet_NaN();
     double std = 0.0;
-    double p95 = 0.0;
+    double p5 = 0.0;   ///< 5th percentile (for a negative load, its largest magnitude side)
+    double p95 = 0.0;  ///< 95th percentile
     double min = 0.0;
     double max = 0.0;
     double dominant_frequency = std::numeric_limits<double>::quiet_NaN();  ///< [Hz]
@@ -38,6 +39,25 @@ inline constexpr int load_stats_batches = 20;
 /// Statistics of the three loads of one module.
 struct force_stats {
     load_stats X, Y, N;
+};
+
+/// The resultant horizontal ice load over a window: statistics of its magnitude |F| = hypot(X, Y)
+/// of the total load, and the direction of the mean load vector (towards which it acts) in the
+/// body frame (from x towards y, starboard) and in the earth frame (the body vector rotated by
+/// the heading at each step, then averaged) [deg, (-180, 180]; NaN for a zero mean].
+struct resultant_stats {
+    load_stats magnitude;  ///< [N]
+    double dir_body_deg = std::numeric_limits<double>::quiet_NaN();
+    double dir_earth_deg = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The statistics of a named window ([[output.window]]): every module and the resultant.
+struct window_stats {
+    std::string name;
+    double from = 0.0, to = 0.0;  ///< [s]
+    std::size_t samples = 0;      ///< steps in the window
+    force_stats breaking, clearing, buoyancy, total;
+    resultant_stats resultant;
 };
 
 /// Statistics of the ice-breaking events of one failure mode (or all) over the steady window
@@ -75,6 +95,8 @@ struct ice_met_stats {
 
 struct run_result {
     force_stats breaking, clearing, buoyancy, total;
+    resultant_stats resultant;          ///< the resultant ice load over the steady window
+    std::vector<window_stats> windows;  ///< the scenario's [[output.window]]s, in order
     ice_met_stats ice_met;        ///< the ice the contacts met over the steady window
     double steady_from = 0.0;     ///< [s]
     /// End of the statistics window [s]: the duration, or earlier where a default window of a

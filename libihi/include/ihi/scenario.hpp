@@ -26,6 +26,13 @@ struct output_def {
     /// Along-track spacing of the channel_width.csv samples [m]; 0 = one mean segment length (to
     /// resolve cusps of breaking length R, choose at most R / 4).
     double width_spacing = 0.0;
+    /// Named statistics windows besides the steady window ([[output.window]] name, from_s, to_s):
+    /// e.g. before and after a change of the drift direction. summary.json "windows".
+    struct window {
+        std::string name;
+        double from = 0.0, to = 0.0;  ///< [s]
+    };
+    std::vector<window> windows;
 };
 
 /// A free manoeuvre (mode 3): the control law and where it starts.

@@ -87,7 +87,7 @@ struct sweep_input {
 /// started with. Throws ihi::error if a file cannot be read.
 std::vector<sweep_input> sweep_inputs(const sweep_def& def, const sweep_case& first);
 
-/// The summary statistics of a run as (column name, value): mean/std/p95 of X, Y, N of every
+/// The summary statistics of a run as (column name, value): mean/std/p5/p95 of X, Y, N of every
 /// module, the channel width statistics, the window and the step counts. The same names for every
 /// run (the columns of a sweep table).
 std::vector<std::pair<std::string, double>> summary_columns(const run_result& r);

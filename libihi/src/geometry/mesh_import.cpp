@@ -70,7 +70,7 @@ tri_surface read_mesh_file(const std::string& path) {
     return s;
 }
 
-void check_and_orient(tri_surface& s, const std::string& where) {
+std::size_t check_and_orient(tri_surface& s, const std::string& where) {
     if (s.triangles.empty()) bad(where, "the mesh has no faces");
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const auto& p : s.points) {
@@ -108,11 +108,22 @@ void check_and_orient(tri_surface& s, const std::string& where) {
     }
     // Consistent orientation; CGAL duplicates the points where the soup is not a manifold.
     const std::size_t n_points = pts.size();
+    const std::vector<std::vector<std::size_t>> given = polys;
     const bool manifold = PMP::orient_polygon_soup(pts, polys);
     if (!manifold || pts.size() != n_points)
         bad(where,
             "the mesh is not manifold (an edge shared by more than two faces, a vertex pinching two sheets, "
             "or faces that cannot be oriented consistently) (allowed: a manifold surface)");
+    // Faces the orientation reversed (same corners, the other cyclic order); the surface as a
+    // whole may be turned inside out later (outward normals), so the smaller share is the count.
+    std::size_t reversed = 0;
+    for (std::size_t i = 0; i < polys.size(); ++i) {
+        const auto& a = given[i];
+        const auto& b = polys[i];
+        const bool same =
+            (b[0] == a[0] && b[1] == a[1]) || (b[0] == a[1] && b[1] == a[2]) || (b[0] == a[2] && b[1] == a[0]);
+        if (!same) ++reversed;
+    }
     mesh m;
     PMP::polygon_soup_to_polygon_mesh(pts, polys, m);
     if (!CGAL::is_triangle_mesh(m)) PMP::triangulate_faces(m);
@@ -141,6 +152,7 @@ void check_and_orient(tri_surface& s, const std::string& where) {
         out.triangles.push_back(t);
     }
     s = std::move(out);
+    return std::min(reversed, polys.size() - reversed);
 }
 
 }  // namespace ihi::geometry

@@ -15,6 +15,8 @@ tri_surface read_mesh_file(const std::string& path);
 /// triangulated by CGAL): no degenerate faces, manifold, no self-intersections. The orientation
 /// is consistent but may point inwards (the caller flips it by the sign of the volume).
 /// Throws ihi::error{invalid_input} with `where` and the problem.
-void check_and_orient(tri_surface& s, const std::string& where);
+/// Returns the number of faces whose orientation disagreed with their neighbours' and was
+/// reversed (the minority of the two orientations; 0 for a consistently oriented mesh).
+std::size_t check_and_orient(tri_surface& s, const std::string& where);
 
 }  // namespace ihi::geometry

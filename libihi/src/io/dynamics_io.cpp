@@ -4,10 +4,11 @@
 
 #include <fmt/format.h>
 
-#include "io/toml_reader.hpp"
 #include "ihi/dynamics.hpp"
 #include "ihi/error.hpp"
+#include "ihi/sweep.hpp"  // toml_string
 #include "ihi/units.hpp"
+#include "io/toml_reader.hpp"
 
 namespace ihi {
 namespace {
@@ -168,8 +169,8 @@ void save_dynamics_estimate(const dynamics_estimate& e, const std::string& path,
         s += f.empty() ? kv + "\n" : fmt::format("{:<34} # {}\n", kv, f);
     };
     auto num = [](double v) { return fmt::format("{:.8g}", v); };
-    line("name", "\"" + d.name + "\"", "");
-    line("provenance", "\"" + d.provenance + "\"", "");
+    line("name", toml_string(d.name), "");
+    line("provenance", toml_string(d.provenance), "");
     line("water_density_kgpm3", num(d.water_density), "water_density_kgpm3");
     line("length_m", fmt::format("{:.9g}", d.length), "length_m");
     line("draught_m", fmt::format("{:.9g}", d.draught), "draught_m");

@@ -5,10 +5,11 @@
 
 #include <fmt/format.h>
 
-#include "io/toml_reader.hpp"
 #include "ihi/error.hpp"
 #include "ihi/hull.hpp"
+#include "ihi/sweep.hpp"  // toml_string
 #include "ihi/units.hpp"
+#include "io/toml_reader.hpp"
 
 namespace ihi {
 namespace {
@@ -148,7 +149,9 @@ void save_hull(const hull_def& h, const std::string& path, const std::string& he
         }
         s += "\n";
     }
-    s += fmt::format("name = \"{}\"\nprovenance = \"{}\"\nscale_ratio = {:.6g}\n\n", h.name, h.provenance, 1.0 / h.scale);
+    // Strings as TOML strings (quotes, backslashes and control characters escaped).
+    s += fmt::format("name = {}\nprovenance = {}\nscale_ratio = {:.6g}\n\n", toml_string(h.name),
+                     toml_string(h.provenance), 1.0 / h.scale);
     s += fmt::format("[particulars]\nlength_m = {:.9g}\nbeam_m = {:.9g}\ndraught_m = {:.9g}\n\n", h.length, h.beam, h.draught);
     s += fmt::format("[mass]\nmass_kg = {:.9g}\nyaw_inertia_kgm2 = {:.9g}\n", h.mass, h.yaw_inertia);
     s += lcg == 0.0 ? "lcg_m = 0.0   # node x is measured from the centre of mass\n\n"
@@ -166,10 +169,10 @@ void save_hull(const hull_def& h, const std::string& path, const std::string& he
         const hull_source& q = h.source;
         s += fmt::format(
             "\n[source]   # the geometry this hull was cut from (ihi hull show draws its sections)\n"
-            "kind = \"{}\"\nfile = \"{}\"\nsha256 = \"{}\"\ndraught_m = {:.9g}\ntrim_deg = {:.9g}\nheel_deg = {:.9g}\n"
+            "kind = \"{}\"\nfile = {}\nsha256 = \"{}\"\ndraught_m = {:.9g}\ntrim_deg = {:.9g}\nheel_deg = {:.9g}\n"
             "scale_ratio = {:.9g}\nsource_scale_ratio = {:.9g}\nband_m = {:.9g}\n",
-            q.kind, q.file, q.sha256, q.draught, units::rad_to_deg(q.trim), units::rad_to_deg(q.heel), q.scale_ratio,
-            q.source_scale_ratio, q.band_height);
+            q.kind, toml_string(q.file), q.sha256, q.draught, units::rad_to_deg(q.trim), units::rad_to_deg(q.heel),
+            q.scale_ratio, q.source_scale_ratio, q.band_height);
         if (q.units != "m") s += fmt::format("units = \"{}\"\n", q.units);
     }
     std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -17,9 +17,34 @@ namespace ihi::io {
 namespace {
 
 // Columns of a window row in the window spill: t, X/Y/N of breaking, clearing, buoyancy and
-// total, then u, v, r and the drift angle.
-constexpr std::size_t window_cols = 17;
+// total, then u, v, r, the drift angle and the heading psi.
+constexpr std::size_t window_cols = 18;
 constexpr std::size_t load_cols = 12;
+
+// The resultant of the total load over `n` window rows (row[10], row[11]: total X, Y; row[17]:
+// psi): statistics of hypot(X, Y), and the direction of the mean body and earth load vectors.
+resultant_stats resultant_of(std::size_t n, const force_stats& total, double dt,
+                             const std::function<void(const std::function<void(const double*)>&)>& rows) {
+    resultant_stats out;
+    if (n == 0) return out;
+    double ex = 0.0, ey = 0.0;
+    rows([&](const double* row) {
+        const double c = std::cos(row[17]), s = std::sin(row[17]);
+        ex += c * row[10] - s * row[11];
+        ey += s * row[10] + c * row[11];
+    });
+    series_statistics m = window_statistics(1, n, 1.0 / dt, [&](const std::function<void(const double*)>& fn) {
+        rows([&](const double* row) {
+            const double F = std::hypot(row[10], row[11]);
+            fn(&F);
+        });
+    });
+    out.magnitude = m.stats[0];
+    if (total.X.mean != 0.0 || total.Y.mean != 0.0)
+        out.dir_body_deg = units::rad_to_deg(std::atan2(total.Y.mean, total.X.mean));
+    if (ex != 0.0 || ey != 0.0) out.dir_earth_deg = units::rad_to_deg(std::atan2(ey, ex));
+    return out;
+}
 
 void write_ring(spill_file& f, const ring& r) {
     f.write(static_cast<double>(r.size()));
@@ -86,6 +111,9 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
     run_state out;
     out.run_model = m;
     out.segs.resize(m->segments().size());
+    // The open water at t = 0 (earth frame = ice frame then): a width sample there measures the
+    // open-water box or the water before the ice edge, not a channel the hull cut.
+    const std::vector<polygon_with_holes> open_at_start = sim.channel();
     const double dt = m->dt();
     const auto n_steps = static_cast<std::int64_t>(std::llround(s.duration / dt));
     const auto steady_k = static_cast<std::int64_t>(std::ceil(s.output.steady_from / dt - 1e-9));
@@ -105,6 +133,9 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
     // Spills: the window rows (statistics), the channel-width candidates and the tail of the
     // track (channel widths), the snapshots.
     spill_file window(spill_dir), candidates(spill_dir), tail(spill_dir), events(spill_dir);
+    // The window spill holds the rows from the first window's start (steady or named) on.
+    double spill_from = s.output.steady_from;
+    for (const auto& w : s.output.windows) spill_from = std::min(spill_from, w.from);
     out.snapshots = std::make_unique<spill_file>(spill_dir);
     out.widths = std::make_unique<spill_file>(spill_dir);
     // Channel width candidates: every mean segment length of travel (docs/architecture.md §5).
@@ -142,7 +173,7 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
         if (i % every_json == 0) out.track_json.insert(out.track_json.end(), {t, q.x, q.y, q.psi});
         if (i % every_svg == 0) out.track_svg.insert(out.track_svg.end(), {q.x, q.y});
         // The window rows (filtered again by the window's end when it is known).
-        if (t >= s.output.steady_from - 1e-9 && t > 0.0) {
+        if (t >= spill_from - 1e-9 && t > 0.0) {
             const double w[window_cols] = {t,
                                            f.breaking.X,
                                            f.breaking.Y,
@@ -159,7 +190,8 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
                                            st.velocity.u,
                                            st.velocity.v,
                                            st.velocity.r,
-                                           drift_angle(st.velocity)};
+                                           drift_angle(st.velocity),
+                                           st.pose.psi};
             window.write(w, window_cols);
         }
         // The breaking events of the step (filtered by the window's end later).
@@ -302,12 +334,20 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
         while (window.read(row, window_cols))
             if (in_stats(row[0])) ++n_stats;
     }
-    // The statistics rows are a prefix of the window rows (t grows; the window only ends early).
+    // The rows of the spill in order; those of a window [from, to] (t > 0) as a row source.
     auto for_rows = [&](const std::function<void(const double*)>& fn) {
         window.rewind();
         double row[window_cols];
         while (window.read(row, window_cols)) fn(row);
     };
+    auto rows_in = [&](double from, double to) {
+        return [&for_rows, from, to](const std::function<void(const double*)>& fn) {
+            for_rows([&](const double* row) {
+                if (row[0] >= from - 1e-9 && row[0] > 0.0 && row[0] < to + 1e-9) fn(row);
+            });
+        };
+    };
+    const auto stats_rows = rows_in(s.output.steady_from, steady_to);
     double ksum[4] = {};
     std::size_t kn = 0;
     for_rows([&](const double* row) {
@@ -319,11 +359,29 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
     });
     series_statistics ws = window_statistics(
         load_cols, n_stats, 1.0 / dt,
-        [&](const std::function<void(const double*)>& fn) { for_rows([&](const double* row) { fn(row + 1); }); });
+        [&](const std::function<void(const double*)>& fn) { stats_rows([&](const double* row) { fn(row + 1); }); });
     force_stats* mods[4] = {&r.breaking, &r.clearing, &r.buoyancy, &r.total};
     for (std::size_t c = 0; c < load_cols; ++c) {
         load_stats& ls = c % 3 == 0 ? mods[c / 3]->X : c % 3 == 1 ? mods[c / 3]->Y : mods[c / 3]->N;
         ls = ws.stats[c];
+    }
+    r.resultant = resultant_of(n_stats, r.total, dt, stats_rows);
+    // The named windows: every module and the resultant, over their own rows.
+    for (const auto& w : s.output.windows) {
+        window_stats out_w;
+        out_w.name = w.name;
+        out_w.from = w.from;
+        out_w.to = std::min(w.to, s.duration);
+        const auto rows = rows_in(w.from, out_w.to);
+        rows([&](const double*) { ++out_w.samples; });
+        series_statistics wst = window_statistics(
+            load_cols, out_w.samples, 1.0 / dt,
+            [&](const std::function<void(const double*)>& fn) { rows([&](const double* row) { fn(row + 1); }); });
+        force_stats* wm[4] = {&out_w.breaking, &out_w.clearing, &out_w.buoyancy, &out_w.total};
+        for (std::size_t c = 0; c < load_cols; ++c)
+            (c % 3 == 0 ? wm[c / 3]->X : c % 3 == 1 ? wm[c / 3]->Y : wm[c / 3]->N) = wst.stats[c];
+        out_w.resultant = resultant_of(out_w.samples, out_w.total, dt, rows);
+        r.windows.push_back(std::move(out_w));
     }
     r.spectrum = ws.spectrum;
     out.psd = std::move(ws.psd);
@@ -378,8 +436,28 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
         }
     candidates.rewind();
     double width_sum = 0.0;
+    // Width samples in the open water of t = 0 (but not in an existing channel, whose width is the
+    // one the ship widens) are left out: there is no channel across the course there.
+    const geometry::channel_edges open0(open_at_start);
+    const auto& ic = m->def().initial_channel;
+    auto in_old_channel = [&](const vec2& p) {
+        for (const auto* rings : {&ic.existing, &ic.brash})
+            for (const ring& poly : *rings) {
+                bool in = false;
+                for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+                    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+                        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+                        in = !in;
+                if (in) return true;
+            }
+        return false;
+    };
     for (double c[6]; candidates.read(c, 6);) {
         if (c[0] >= k_break) break;
+        if (open0.contains({c[3], c[4]}) && !in_old_channel({c[3], c[4]})) {
+            ++out.n_widths_open_water;
+            continue;
+        }
         const double course = c[5];
         const vec2 n{-std::sin(course), std::cos(course)};
         const double w = geometry::channel_width_at(edges, {c[3], c[4]}, n);

@@ -71,6 +71,7 @@ struct run_state {
     // (each ring: its point count, then x, y pairs); widths: s, t, x, y, width, steady per sample.
     std::unique_ptr<spill_file> snapshots, widths;
     std::size_t n_snapshots = 0, n_widths = 0, n_widths_steady = 0;
+    std::size_t n_widths_open_water = 0;  // width samples left out: in the open water of t = 0
     /// Welch PSD of the 12 loads over the window (null: too short), channels X, Y, N of breaking,
     /// clearing, buoyancy, total.
     std::unique_ptr<welch_psd> psd;

@@ -697,13 +697,10 @@ void write_channel_svg(const fs::path& file, run_state& st, const model& m) {
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json stats_json(const load_stats& s) {
-    return {{"mean", s.mean},
-            {"mean_se", finite_or_null(s.mean_se)},
-            {"std", s.std},
-            {"p95", s.p95},
-            {"min", s.min},
-            {"max", s.max},
-            {"dominant_frequency_Hz", finite_or_null(s.dominant_frequency)}};
+    return {{"mean", s.mean}, {"mean_se", finite_or_null(s.mean_se)},
+            {"std", s.std},   {"p5", s.p5},
+            {"p95", s.p95},   {"min", s.min},
+            {"max", s.max},   {"dominant_frequency_Hz", finite_or_null(s.dominant_frequency)}};
 }
 
 nlohmann::json events_json(const event_stats& e) {
@@ -717,6 +714,16 @@ nlohmann::json events_json(const event_stats& e) {
 }
 nlohmann::json force_json(const force_stats& f) {
     return {{"X_N", stats_json(f.X)}, {"Y_N", stats_json(f.Y)}, {"N_Nm", stats_json(f.N)}};
+}
+
+nlohmann::json resultant_json(const resultant_stats& r) {
+    return {{"F_total_N", stats_json(r.magnitude)},
+            {"F_dir_body_deg", finite_or_null(r.dir_body_deg)},
+            {"F_dir_earth_deg", finite_or_null(r.dir_earth_deg)},
+            {"note",
+             "|F| = hypot(X, Y) of the total ice load at each step; the directions are those of the mean load "
+             "vector (towards which it acts), in the body frame (from x towards starboard) and in the earth frame "
+             "(each step's load turned by its heading, then averaged)"}};
 }
 
 std::string summary_json(const scenario& s, const model& m, const run_state& st) {
@@ -817,6 +824,9 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
     if (!s.model.initial_channel.existing.empty()) {
         nlohmann::json& ec = j["ice_field"]["existing_channel"];
         ec = {{"polygons", s.model.initial_channel.existing.size()},
+              {"polygons_are",
+               "the pieces the open water is built from: a disc per track point and a strip per track segment, a "
+               "channel file's outlines, each [[ice_field.open_water]] lead; their union is the open water"},
               {"taken_as", "open water from t = 0 (docs/model.md §2.5)"}};
         const auto& src = s.channel_source;
         if (!src.file.empty())
@@ -874,7 +884,23 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
     j["loads"] = {{"breaking", force_json(r.breaking)},
                   {"clearing", force_json(r.clearing)},
                   {"buoyancy", force_json(r.buoyancy)},
-                  {"total", force_json(r.total)}};
+                  {"total", force_json(r.total)},
+                  {"resultant", resultant_json(r.resultant)}};
+    if (!r.windows.empty()) {
+        nlohmann::json ws = nlohmann::json::array();
+        for (const auto& w : r.windows)
+            ws.push_back({{"name", w.name},
+                          {"from_s", w.from},
+                          {"to_s", w.to},
+                          {"samples", w.samples},
+                          {"loads",
+                           {{"breaking", force_json(w.breaking)},
+                            {"clearing", force_json(w.clearing)},
+                            {"buoyancy", force_json(w.buoyancy)},
+                            {"total", force_json(w.total)},
+                            {"resultant", resultant_json(w.resultant)}}}});
+        j["windows"] = std::move(ws);
+    }
     j["spectrum"] = {{"file", r.spectrum.segment_samples > 0 ? nlohmann::json("psd.csv") : nlohmann::json(nullptr)},
                      {"method",
                       "Welch (1967): periodic Hann window, 50 % overlap, each segment detrended by its mean, "
@@ -907,11 +933,16 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
         {"timeseries_every", s.output.timeseries_every},
         {"snapshot_every_s", s.output.snapshot_every},
         {"width_spacing_m", s.output.width_spacing > 0.0 ? s.output.width_spacing : m.mean_segment_length()}};
-    j["channel"] = {{"width_mean_m", r.channel_width_mean},
-                    {"width_min_m", r.channel_width_min},
-                    {"width_max_m", r.channel_width_max},
-                    {"width_samples", st.n_widths_steady},
-                    {"updates", r.channel_updates}};
+    j["channel"] = {
+        {"width_mean_m", r.channel_width_mean},
+        {"width_min_m", r.channel_width_min},
+        {"width_max_m", r.channel_width_max},
+        {"width_samples", st.n_widths_steady},
+        {"width_samples_left_out", st.n_widths_open_water},
+        {"width_rule",
+         "across the course of the centre of mass, on the final channel; samples in the open water of t = 0 "
+         "(the water before the ice edge) are left out: no channel was cut there"},
+        {"updates", r.channel_updates}};
     if (s.free) {
         nlohmann::json idx = nlohmann::json::object();
         for (const auto& [k, v] : r.indices) idx[k] = v;

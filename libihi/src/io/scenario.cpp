@@ -310,6 +310,93 @@ scenario load_scenario(const std::string& path) { return load_scenario(path, {})
 
 namespace {
 scenario read_scenario(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides);
+
+// The node of a dotted key with 1-based array indices ("ice_field.region[2].polygon_m") in
+// `root`, or the deepest node on its way that exists (null if not even the first part does).
+const toml::node* node_of(const toml::table& root, const std::string& key) {
+    const toml::node* at = &root;
+    const toml::node* found = nullptr;
+    std::size_t start = 0;
+    while (start <= key.size()) {
+        const std::size_t dot = key.find('.', start);
+        std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        long index = 0;
+        if (const std::size_t b = part.find('['); b != std::string::npos && part.back() == ']') {
+            index = std::strtol(part.c_str() + b + 1, nullptr, 10);
+            part = part.substr(0, b);
+        }
+        const toml::table* t = at->as_table();
+        const toml::node* next = t ? t->get(part) : nullptr;
+        if (next && index > 0) {
+            const toml::array* a = next->as_array();
+            next = a && index <= static_cast<long>(a->size()) ? a->get(static_cast<std::size_t>(index - 1)) : nullptr;
+        }
+        if (!next) return found;
+        found = at = next;
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    return found;
+}
+
+// Distance from p to the polygon `r` (0 inside).
+double distance_to_ring(const std::vector<vec2>& r, vec2 p) {
+    bool inside = false;
+    double best = 1e300;
+    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+        const vec2 a = r[j], b = r[i];
+        if ((b.y > p.y) != (a.y > p.y) && p.x < (a.x - b.x) * (p.y - b.y) / (a.y - b.y) + b.x) inside = !inside;
+        const double ex = b.x - a.x, ey = b.y - a.y, l2 = ex * ex + ey * ey;
+        const double t = l2 > 0.0 ? std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / l2, 0.0, 1.0) : 0.0;
+        best = std::min(best, std::hypot(a.x + t * ex - p.x, a.y + t * ey - p.y));
+    }
+    return inside ? 0.0 : best;
+}
+
+// A region of ice that the prescribed track never brings the hull near (within one waterline
+// length of its centre of mass, at 1024 instants) is almost always a mistake (a polygon in the
+// wrong frame or units): a warning, not an error. Drifting ice and free runs are not checked.
+void warn_unreached_regions(scenario& s, const toml::table& root) {
+    if (!s.manoeuvre || !s.model.ice_drift.empty() || s.model.ice_regions.empty()) return;
+    const double reach = s.model.hull.length;
+    std::vector<vec2> track;
+    for (int i = 0; i <= 1024; ++i) {
+        const pose q = s.manoeuvre->sample(s.duration * i / 1024.0).pose;
+        track.push_back({q.x, q.y});
+    }
+    for (std::size_t k = 0; k < s.model.ice_regions.size(); ++k) {
+        double nearest = 1e300;
+        for (const vec2& p : track) nearest = std::min(nearest, distance_to_ring(s.model.ice_regions[k].polygon, p));
+        if (nearest <= reach) continue;
+        const std::string key = fmt::format("ice_field.region[{}].polygon_m", k + 1);
+        const toml::node* n = node_of(root, key);
+        s.warnings.emplace_back(
+            "region_not_reached",
+            fmt::format(
+                "{}{}: {}: the track never comes within {:.3g} m of this region (nearest {:.4g} m, one waterline "
+                "length is {:.3g} m): its ice is never met (check the polygon's frame and units: earth frame, metres)",
+                s.path, n ? fmt::format(":{}", n->source().begin.line) : std::string(), key, reach, nearest, reach));
+    }
+}
+
+// A model check's error "model: KEY: problem" (or "model: KEY overlaps ...") reported at KEY's
+// own line in the scenario file; an error that names no key of the file at `fallback`.
+[[noreturn]] void fail_model_error(const std::string& path, const toml::table& root, const error& e,
+                                   const toml::source_region& fallback, const std::string& fallback_key) {
+    const std::string what = e.what();
+    const std::string prefix = "model: ";
+    if (what.compare(0, prefix.size(), prefix) == 0) {
+        const std::string rest = what.substr(prefix.size());
+        const std::size_t end = rest.find_first_of(": ");
+        const std::string key = rest.substr(0, end);
+        if (const toml::node* n = key.find('.') != std::string::npos ? node_of(root, key) : nullptr) {
+            const std::string problem =
+                end == std::string::npos ? rest : rest.substr(rest[end] == ':' ? end + 2 : end + 1);
+            io::fail_at(path, n->source(), key, problem);
+        }
+    }
+    io::fail_at(path, fallback, fallback_key, what);
+}
 }  // namespace
 
 scenario load_scenario(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides) {
@@ -470,7 +557,11 @@ scenario read_scenario(const std::string& path, const std::vector<std::pair<std:
             f->optional_array("drift_velocity_mps");  // read
             s.model.ice_drift = {{0.0}, {vx}, {vy}};
         }
-        if (table) s.model.ice_drift = load_ice_drift_table(io::input_file(*f, "drift_table", base.string()));
+        if (table) {
+            std::vector<std::string> notes;
+            s.model.ice_drift = load_ice_drift_table(io::input_file(*f, "drift_table", base.string()), &notes);
+            for (auto& n : notes) s.warnings.emplace_back("drift_direction_range", "ice_field.drift_table: " + n);
+        }
         // Existing channels (docs/model.md §2.5): a previous run's channel.json, and/or a track
         // and width (an icebreaker's channel), added to the initial channel as open water.
         if (f->raw().get("channel_file")) {
@@ -487,6 +578,12 @@ scenario read_scenario(const std::string& path, const std::vector<std::pair<std:
         if (track) {
             const std::vector<vec2> pts = points_of(track);
             if (pts.empty()) f->fail_node(*track, "channel_track_m", "expected [[x, y], ...] in metres (earth frame), one point or more");
+            if (pts.size() == 1)
+                s.warnings.emplace_back(
+                    "channel_track_one_point",
+                    fmt::format("{}:{}: ice_field.channel_track_m: one point: the existing channel is a disc of "
+                                "channel_width_m across, not a channel (give two points or more for a track)",
+                                path, track->source().begin.line));
             f->optional_array("channel_track_m");
             const double width = f->number("channel_width_m", {0.0, 1e4, true});
             s.channel_source.track = pts;
@@ -642,6 +739,27 @@ scenario read_scenario(const std::string& path, const std::vector<std::pair<std:
         s.output.snapshot_every = out->number_or("snapshot_every", {0.0, 1e7}, 0.0);
         s.output.smoothing_s = out->number_or("smoothing_s", {0.0, 1e7}, 0.0);
         s.output.width_spacing = out->number_or("width_spacing", {0.0, 1e6}, 0.0);
+        // [[output.window]] name, from_s, to_s: statistics over named windows (summary.json "windows").
+        out->for_each_table("window", [&](io::table_reader& w) {
+            output_def::window win;
+            win.name = w.optional_string("name").value_or(fmt::format("window_{}", s.output.windows.size() + 1));
+            for (const auto& other : s.output.windows)
+                if (other.name == win.name)
+                    w.fail("name", fmt::format("'{}' is given twice (allowed: a name per window)", win.name));
+            win.from = w.number("from_s", {0.0, 1e7});
+            win.to = w.number_or("to_s", {0.0, 1e7}, s.duration);
+            if (!(win.from < s.duration))
+                w.fail(
+                    "from_s",
+                    fmt::format("{:g} s is not before the end of the run (allowed: [0, manoeuvre.duration = {:g} s))",
+                                win.from, s.duration));
+            if (!(win.to > win.from) || win.to > s.duration + 1e-9)
+                w.fail(w.raw().get("to_s") ? "to_s" : "from_s",
+                       fmt::format("to_s = {:g} s (allowed: from_s = {:g} s < to_s <= manoeuvre.duration = {:g} s)",
+                                   win.to, win.from, s.duration));
+            w.finish();
+            s.output.windows.push_back(std::move(win));
+        });
         if (sf && s.output.steady_from >= s.duration)
             io::fail_at(path, sf->source(), "output.steady_from",
                         fmt::format("{:g} s is not before the end of the run (allowed: [0, manoeuvre.duration = {:g} s))", s.output.steady_from, s.duration));
@@ -656,15 +774,25 @@ scenario read_scenario(const std::string& path, const std::vector<std::pair<std:
                         s.output.steady_from,
                         s.model.initial_channel.ice_edge.empty() ? "open water from t = 0 in [ice_field]"
                                                                  : "ice_field.ice_edge_m"));
+    // The geometry first (regions, channels, edges: at their own keys), then the window.
+    try {
+        (void)make_model(s.model);
+    } catch (const error& e) {
+        fail_model_error(path, root, e, sim_where, "simulation.dt");
+    }
     if (s.output.steady_from >= s.duration)
-        io::fail_at(path, mn_where, "manoeuvre.duration",
-                    fmt::format("{:g} s leaves no steady window: the default window starts at {:g} s (after 1.5 ship lengths in the ice); "
-                                "allowed: > {:g} s, or set output.steady_from", s.duration, s.output.steady_from, s.output.steady_from));
+        io::fail_at(path, mn.raw().get("duration") ? mn.raw().get("duration")->source() : mn_where,
+                    "manoeuvre.duration",
+                    fmt::format("{:g} s leaves no steady window: the default window starts at {:g} s (after 1.5 ship "
+                                "lengths in the ice); "
+                                "allowed: > {:g} s, or set output.steady_from",
+                                s.duration, s.output.steady_from, s.output.steady_from));
     try {
         validate_scenario(s);
     } catch (const error& e) {
-        io::fail_at(path, sim_where, "simulation.dt", e.what());
+        fail_model_error(path, root, e, sim_where, "simulation.dt");
     }
+    warn_unreached_regions(s, root);
     return s;
 }
 

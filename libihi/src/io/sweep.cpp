@@ -370,9 +370,15 @@ std::vector<std::pair<std::string, double>> summary_columns(const run_result& r)
             const char* unit = load[0] == 'N' ? "Nm" : "N";
             out.emplace_back(fmt::format("{}_{}_mean_{}", load, name, unit), st->mean);
             out.emplace_back(fmt::format("{}_{}_std_{}", load, name, unit), st->std);
+            out.emplace_back(fmt::format("{}_{}_p5_{}", load, name, unit), st->p5);
             out.emplace_back(fmt::format("{}_{}_p95_{}", load, name, unit), st->p95);
         }
     }
+    out.emplace_back("F_total_mean_N", r.resultant.magnitude.mean);
+    out.emplace_back("F_total_std_N", r.resultant.magnitude.std);
+    out.emplace_back("F_total_p95_N", r.resultant.magnitude.p95);
+    out.emplace_back("F_dir_body_deg", r.resultant.dir_body_deg);
+    out.emplace_back("F_dir_earth_deg", r.resultant.dir_earth_deg);
     out.emplace_back("channel_width_mean_m", r.channel_width_mean);
     out.emplace_back("channel_width_min_m", r.channel_width_min);
     out.emplace_back("channel_width_max_m", r.channel_width_max);

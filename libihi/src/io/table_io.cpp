@@ -104,7 +104,7 @@ std::shared_ptr<const control_law> load_control_table(const std::string& path) {
     return make_control_table(std::move(t), std::move(rows));
 }
 
-ice_drift_def load_ice_drift_table(const std::string& path) {
+ice_drift_def load_ice_drift_table(const std::string& path, std::vector<std::string>* warnings) {
     bool polar = false;
     const io::numeric_csv csv = io::read_numeric_csv(path, 3, "t_s,vx_mps,vy_mps or t_s,speed_mps,direction_deg", [&](const std::string& line) {
         if (line == "t_s,vx_mps,vy_mps") polar = false;
@@ -117,6 +117,11 @@ ice_drift_def load_ice_drift_table(const std::string& path) {
         d.t.push_back(v[0]);
         if (polar) {
             if (v[1] < 0.0) io::csv_fail(path, csv.lines[i], fmt::format("column 2: speed {:g} m/s (allowed: >= 0)", v[1]));
+            if (warnings && (v[2] < 0.0 || v[2] >= 360.0) && warnings->empty())
+                warnings->push_back(
+                    fmt::format("{}:{}: direction_deg {:g} is outside [0, 360) deg; read as {:g} deg (check "
+                                "the table's angle convention)",
+                                path, csv.lines[i], v[2], std::fmod(std::fmod(v[2], 360.0) + 360.0, 360.0)));
             const double a = units::deg_to_rad(v[2]);
             d.vx.push_back(v[1] * std::cos(a));
             d.vy.push_back(v[1] * std::sin(a));
