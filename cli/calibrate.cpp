@@ -2,6 +2,7 @@
 // least squares are ihi::fit_bounded_least_squares (Eigen inside libihi), the runs go on the
 // library's case pool, the matrix and the measured data are read as `ihi validate` reads them.
 #include "calibrate.hpp"
+#include "case_progress.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -104,13 +105,17 @@ int pool_threads(int jobs_option, std::size_t n) {
 // Runs `scenarios` on the case pool; throws the first failure (or the interruption).
 std::vector<ihi::run_result> run_all(const std::vector<ihi::scenario>& scenarios, int jobs,
                                      const std::atomic<bool>* cancel) {
+    // Progress on stderr: one live line on a terminal, a line per run when piped.
+    ihi::cli::case_progress progress("ihi calibrate", scenarios.size());
     const auto outcomes = ihi::run_case_pool(
         scenarios.size(),
         [&](std::size_t i) {
             if (cancel && cancel->load()) throw ihi::error(ihi::errc::interrupted, "interrupted");
             return ihi::run_scenario(scenarios[i]);
         },
-        pool_threads(jobs, scenarios.size()), {}, true);
+        pool_threads(jobs, scenarios.size()),
+        [&](std::size_t i, const ihi::sweep_outcome& o) { progress.done(scenarios[i].name, o.ok()); }, true);
+    progress.finish();
     std::vector<ihi::run_result> out;
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
         if (cancel && cancel->load()) throw ihi::error(ihi::errc::interrupted, "interrupted");

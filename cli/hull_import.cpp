@@ -345,14 +345,17 @@ int run_show(const std::string& given, const std::string& out) {
             ihi::hull_import_options o;
             o.draught = h.source.draught;
             o.trim = h.source.trim;
-            o.heel = h.source.heel;
+            // A body plan is drawn in the ship's upright frame: a heeled hull's sections are cut
+            // upright and its heeled waterline drawn inclined (below), not the sections as heeled.
+            const double heel = h.source.heel;
+            o.heel = 0.0;
             o.scale_ratio = h.source.scale_ratio;
             o.source_scale_ratio = h.source.source_scale_ratio;
             o.band_height = h.source.band_height;
             o.units = h.source.units;
             const ihi::hull_import_result r = h.source.kind == "mesh" ? ihi::import_hull_mesh(src.string(), o, 21)
                                                                       : ihi::import_hull_offsets(src.string(), o, 21);
-            note = r.hull.source.sha256 == h.source.sha256
+            note = ihi::file_sha256(src.string()) == h.source.sha256
                        ? "source " + h.source.file + " (sha256 matches)"
                        : "WARNING: source " + h.source.file + " changed since the import (sha256 differs)";
             double ym = 1e-9, zlo = 1e300, zhi = -1e300;
@@ -374,6 +377,18 @@ int run_show(const std::string& given, const std::string& out) {
                 "stroke-width=\"1.5\"/>"
                 "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" fill=\"#1f77b4\">waterline</text>\n",
                 bx0 + 10, ZY(0), bx0 + bw - 10, ZY(0), bx0 + bw - 70, ZY(0) - 4);
+            if (heel != 0.0) {
+                // The heeled water plane in the upright frame: through the centre plane at the
+                // draught, rising to starboard by tan(heel) (heel > 0: starboard down). Both halves
+                // of the body plan show the starboard side, so it rises towards both edges.
+                const double y_end = (bw / 2 - 10) / s2, dz = y_end * std::tan(heel);
+                svg += fmt::format(
+                    "<polyline points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"none\" stroke=\"#d62728\" "
+                    "stroke-width=\"1.5\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" fill=\"#d62728\">"
+                    "waterline heeled {:g} deg (starboard side)</text>\n",
+                    cx - y_end * s2, ZY(dz), cx, ZY(0), cx + y_end * s2, ZY(dz), bx0 + 10, ZY(dz) - 4,
+                    ihi::units::rad_to_deg(heel));
+            }
             svg += fmt::format(
                 "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\">aft body</text><text x=\"{:.1f}\" y=\"{:.1f}\" "
                 "font-size=\"11\" "
@@ -389,10 +404,10 @@ int run_show(const std::string& given, const std::string& out) {
                         cx + side * g[0] * s2, ZY(g[1]), cx + side * g[2] * s2, ZY(g[3]));
             }
             svg += "</g>\n";
-            note += fmt::format("; {} sections, equally spaced along the waterline", r.sections.size());
-            if (h.source.trim != 0.0 || h.source.heel != 0.0)  // the sections are cut from the hull as it floats
-                note += fmt::format("; as floating (trim {:g}, heel {:g} deg)", ihi::units::rad_to_deg(h.source.trim),
-                                    ihi::units::rad_to_deg(h.source.heel));
+            note += fmt::format("; {} sections, equally spaced", r.sections.size());
+            if (h.source.trim != 0.0)  // the sections are cut from the hull at its trim
+                note += fmt::format("; at trim {:g} deg", ihi::units::rad_to_deg(h.source.trim));
+            if (heel != 0.0) note += "; upright, heeled waterline in red";
         }
     }
     svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\" fill=\"#555\">{}</text>\n", bx0 + 10, by0 + 16,

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -355,6 +356,63 @@ PYBIND11_MODULE(_ihi, m) {
         }, "starboard waterline nodes, stem to stern: (n, 3) array of x [m], y [m], psi [rad]")
         .def("__repr__", [](const ihi::hull_def& h) { return py::str("Hull({!r}, length={!r})").format(h.name, h.length).cast<std::string>(); });
     m.def("load_hull", &ihi::load_hull, "path"_a, "Loads and validates a hull file (TOML). Raises ihi.InputError naming the file, line and key.");
+    m.def(
+        "import_hull",
+        [](const std::string& source, double draught_m, const std::string& output, const std::string& units,
+           double trim_deg, double heel_deg, double scale_ratio, double source_scale_ratio, double density,
+           int segments, const std::string& name, bool offsets) {
+            ihi::hull_import_options o;
+            o.units = units;
+            o.draught = draught_m;
+            o.trim = ihi::units::deg_to_rad(trim_deg);
+            o.heel = ihi::units::deg_to_rad(heel_deg);
+            o.scale_ratio = scale_ratio;
+            o.source_scale_ratio = source_scale_ratio;
+            o.density = density;
+            o.segments = segments;
+            o.name = name;
+            ihi::hull_import_result r;
+            {
+                py::gil_scoped_release release;
+                r = offsets ? ihi::import_hull_offsets(source, o) : ihi::import_hull_mesh(source, o);
+            }
+            if (!output.empty()) {
+                namespace fs = std::filesystem;
+                const fs::path out_dir = fs::absolute(output).parent_path();
+                r.hull.source.file = fs::relative(fs::absolute(source), out_dir).generic_string();
+                const std::string header =
+                    "Imported by ihi.import_hull (Python, ihi " + std::string(ihi::library_version()) + ") from " +
+                    r.hull.source.file + " (sha256 " + r.hull.source.sha256 + ").\n" + r.hull.provenance +
+                    ".\nFrame: body axes, x forward, y starboard, metres. Check the picture: ihi hull show " +
+                    fs::path(output).filename().string() + " -o hull.svg";
+                const std::string tmp = output + ".incomplete";
+                try {
+                    ihi::save_hull(r.hull, tmp, header, r.lcg);
+                    fs::rename(tmp, output);
+                } catch (...) {
+                    std::error_code ec;
+                    fs::remove(tmp, ec);
+                    throw;
+                }
+            }
+            py::dict d;
+            d["hull"] = r.hull;
+            d["volume_m3"] = r.volume;
+            d["lcg_m"] = r.lcg;
+            d["waterplane_area_m2"] = r.waterplane_area;
+            d["stem_angle_rad"] = r.stem_angle;
+            d["entrance_angle_rad"] = r.entrance_angle;
+            d["warnings"] = r.warnings;
+            return d;
+        },
+        "source"_a, "draught_m"_a, "output"_a = "", "units"_a = "m", "trim_deg"_a = 0.0, "heel_deg"_a = 0.0,
+        "scale_ratio"_a = 1.0, "source_scale_ratio"_a = 1.0, "density_kgpm3"_a = 1025.0, "segments"_a = 160,
+        "name"_a = "", "offsets"_a = false,
+        "Imports a hull from a surface mesh (STL, OBJ, OFF, PLY) or, with offsets=True, an offsets table, as `ihi hull "
+        "import`: units of the source (m, mm, cm, in, ft), draught [m], trim and heel [deg], scale_ratio (a 1:lambda "
+        "model of a full-scale source; not a unit conversion). With `output` the hull file is written (complete or not "
+        "at all). Returns {'hull': Hull, 'volume_m3', 'lcg_m', 'waterplane_area_m2', 'stem_angle_rad', "
+        "'entrance_angle_rad', 'warnings': [str]}. Raises ihi.InputError for bad geometry or options.");
 
     py::class_<ihi::ship_dynamics_def>(m, "Dynamics", "Open-water hull forces, propellers and rudders of a free manoeuvre (MMG). "
                                                       "Load with ihi.load_dynamics().");

@@ -8,7 +8,7 @@ PKGS=(build-essential cmake g++ pkg-config
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
       unzip libxml2-utils
       pybind11-dev python3-dev python3-numpy python3-pandas python3-distributed python3-matplotlib python3-pytest
-      python3-pip python3-setuptools python3-wheel python3-venv)
+      python3-pip python3-setuptools python3-wheel python3-venv python3-tqdm)
 if [ "${1:-}" = "--browser" ]; then PKGS=(chromium python3 fonts-dejavu-core); fi
 missing=()
 for p in "${PKGS[@]}"; do

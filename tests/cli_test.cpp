@@ -756,6 +756,17 @@ TEST(Cli, HullImportShowAndErrors) {
     EXPECT_NE(svg.str().find("sha256 matches"), std::string::npos);
     EXPECT_NE(svg.str().find("Body plan"), std::string::npos);
     EXPECT_GT(svg.str().size(), 20000u) << "waterline, psi chart and sections drawn";
+    // A heeled hull's body plan is drawn in the upright frame with the heeled waterline inclined.
+    r = run("hull import " + (dir / "m.stl").string() + " --draught-m 0.4 --heel-deg 5 --density-kgpm3 1000 -o " +
+            (dir / "heeled.toml").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run("hull show " + (dir / "heeled.toml").string() + " -o " + (dir / "heeled.svg").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::stringstream hs;
+    hs << std::ifstream(dir / "heeled.svg").rdbuf();
+    EXPECT_NE(hs.str().find("waterline heeled 5 deg (starboard side)"), std::string::npos);
+    EXPECT_NE(hs.str().find("upright, heeled waterline in red"), std::string::npos);
+    EXPECT_NE(hs.str().find("sha256 matches"), std::string::npos);
     // A hull open below the waterline: exit 2, the file and the problem named, nothing written.
     std::ofstream(dir / "open.off") << "OFF\n4 1 0\n0 -1 0\n10 -1 0\n10 1 0\n0 1 0\n4 0 1 2 3\n";
     r = run("hull import " + (dir / "open.off").string() + " --draught-m 0.5 -o " + (dir / "open.toml").string());

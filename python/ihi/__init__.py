@@ -17,7 +17,7 @@ ihi.InputError (file, line, key), ihi.SimulationError and the other subclasses o
 """
 from ._errors import Error, FileError, GeometryError, InputError, Interrupted, SimulationError, StateError
 from ._ihi import (Actuators, ControlLaw, Dynamics, Forces, Hull, HydroForces, Ice, Load, LoadSmoother, Model, Motion, Scenario,
-                   ShipState, Simulation, State, __version__, backing, constant_radius, load_dynamics, load_hull,
+                   ShipState, Simulation, State, __version__, backing, constant_radius, import_hull, load_dynamics, load_hull,
                    load_scenario, motion_table, pure_sway, pure_yaw, straight)
 from ._result import Result, run
 from ._sweep import Case, sweep, sweep_cases
@@ -25,6 +25,6 @@ from ._sweep import Case, sweep, sweep_cases
 __all__ = [
     "Actuators", "Case", "ControlLaw", "Dynamics", "Error", "FileError", "Forces", "GeometryError", "Hull", "HydroForces",
     "Ice", "InputError", "Interrupted", "Load", "LoadSmoother", "Model", "Motion", "Result", "Scenario", "ShipState", "SimulationError",
-    "Simulation", "State", "StateError", "__version__", "backing", "constant_radius", "load_dynamics", "load_hull",
+    "Simulation", "State", "StateError", "__version__", "backing", "constant_radius", "import_hull", "load_dynamics", "load_hull",
     "load_scenario", "motion_table", "pure_sway", "pure_yaw", "run", "straight", "sweep", "sweep_cases",
 ]

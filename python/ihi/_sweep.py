@@ -5,7 +5,9 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import sys
 import tempfile
+import time
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -88,6 +90,40 @@ def _case_record(case: Case, outcome: Union[Dict[str, Any], str]) -> Dict[str, A
             "summary": summary, "error": None if ok else outcome}
 
 
+class _Progress:
+    """Cases done / total and failures so far: a tqdm bar when tqdm is importable (Debian:
+    python3-tqdm), else a plain line on stderr per case."""
+
+    def __init__(self, total: int, enabled: bool) -> None:
+        self.total, self.done, self.failed, self.start = total, 0, 0, time.monotonic()
+        self.bar = None
+        self.enabled = enabled and total > 0
+        if self.enabled:
+            try:
+                from tqdm import tqdm  # optional
+                self.bar = tqdm(total=total, desc="ihi.sweep", unit="case", file=sys.stderr)
+            except ImportError:
+                self.bar = None
+
+    def update(self, name: str, ok: bool) -> None:
+        self.done += 1
+        self.failed += 0 if ok else 1
+        if not self.enabled:
+            return
+        if self.bar is not None:
+            self.bar.set_postfix(failed=self.failed, refresh=False)
+            self.bar.update(1)
+            return
+        elapsed = time.monotonic() - self.start
+        left = elapsed / self.done * (self.total - self.done)
+        print(f"ihi.sweep: [{self.done}/{self.total}] {name} {'ok' if ok else 'failed'} "
+              f"({self.failed} failed, {elapsed:.0f} s elapsed, ~{left:.0f} s left)", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
 def _table(cases: List[Case], records: Dict[int, Dict[str, Any]]) -> Any:
     keys: List[str] = []
     for c in cases:
@@ -135,7 +171,7 @@ def _table(cases: List[Case], records: Dict[int, Dict[str, Any]]) -> Any:
 def sweep(base_scenario: Union[str, "os.PathLike[str]"], grid: Optional[Mapping[str, Iterable[Any]]] = None, *,
           samples: Optional[int] = None, distributions: Optional[Mapping[str, Tuple[str, float, float]]] = None,
           seed: int = 0, client: Any = None, results_dir: Union[None, str, "os.PathLike[str]"] = None,
-          threads: int = 0) -> Any:
+          threads: int = 0, progress: bool = False) -> Any:
     """A parameter study over a base scenario file.
 
     ``grid``: {dotted key: values}, every combination (the last key varies fastest), e.g.
@@ -151,7 +187,11 @@ def sweep(base_scenario: Union[str, "os.PathLike[str]"], grid: Optional[Mapping[
     the scheduling; a worker that dies has its cases recomputed by the scheduler.
 
     ``results_dir``: each finished case is written to ``results_dir/cases/NAME.json``; cases found
-    there are not run again (resume). A folder of another sweep raises ValueError.
+    there are not run again (resume), except those that failed, which run again. A folder of
+    another sweep raises ValueError.
+
+    ``progress``: cases done / total and failures so far on stderr (a tqdm bar when tqdm is
+    installed, else a line per case).
 
     Returns a table (a pandas DataFrame, else a dict of numpy arrays), one row per case: ``case``,
     ``name``, the swept keys, ``error`` (None, or the case's error message: a failed case does not
@@ -171,14 +211,17 @@ def sweep(base_scenario: Union[str, "os.PathLike[str]"], grid: Optional[Mapping[
                     rec = json.load(f)
                 if rec.get("index") != c.index or [tuple(v) for v in rec.get("values", [])] != c.values:
                     raise ValueError(f"{path}: a case of another sweep (its values differ); use a new results_dir")
-                records[c.index] = rec
+                if rec.get("error") is None:  # a failed case runs again
+                    records[c.index] = rec
     pending = [c for c in cases if c.index not in records]
+    bar = _Progress(len(pending), progress)
 
     def finished(case: Case, outcome: Union[Dict[str, Any], str]) -> None:
         rec = _case_record(case, outcome)
         records[case.index] = rec
         if case_dir is not None:
             _write_json(os.path.join(case_dir, case.name + ".json"), rec)
+        bar.update(case.name, rec["error"] is None)
 
     if client is None:
         _ihi._run_cases(base, [c.overrides for c in pending], int(threads),
@@ -192,4 +235,5 @@ def sweep(base_scenario: Union[str, "os.PathLike[str]"], grid: Optional[Mapping[
         by_key = {f.key: c for f, c in zip(futures, pending)}
         for fut in as_completed(futures):
             finished(by_key[fut.key], fut.result())
+    bar.close()
     return _table(cases, records)

@@ -463,3 +463,37 @@ def test_every_public_name_has_a_docstring_and_a_stub():
         elif callable(obj) and len((obj.__doc__ or "").strip().splitlines()) < 2:
             missing.append(name)
     assert not missing, missing
+
+
+def test_import_hull_from_python_equals_the_cli(out_dir, root):
+    """ihi.import_hull: the parametric Terry Fox hull exported as a mesh (in mm), imported back
+    with units="mm", gives the same hull file as `ihi hull import --units mm`."""
+    import subprocess
+    from conftest import tool
+    stl = os.path.join(out_dir, "tf.stl")
+    r = subprocess.run([tool("IHI_CLI"), "hull", "export-mesh", os.path.join(root, "hulls", "terry_fox.params.toml"), "-o", stl],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    # the mesh in millimetres (binary STL: 80-byte header, uint32 count, 50 bytes a triangle: normal
+    # and three vertices as float32, then a uint16)
+    raw = bytearray(open(stl, "rb").read())
+    n = int(np.frombuffer(raw, dtype="<u4", count=1, offset=80)[0])
+    tri = np.frombuffer(bytes(raw[84:84 + 50 * n]), dtype=np.dtype([("f", "<f4", (12,)), ("a", "<u2")]))
+    tri = tri.copy()
+    tri["f"][:, 3:] *= 1000.0
+    mm = os.path.join(out_dir, "tf_mm.stl")
+    with open(mm, "wb") as g:
+        g.write(bytes(raw[:84]) + tri.tobytes())
+    cli_out = os.path.join(out_dir, "cli.toml")
+    r = subprocess.run([tool("IHI_CLI"), "hull", "import", mm, "--units", "mm", "--draught-m", "8.0", "-o", cli_out],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    py_out = os.path.join(out_dir, "py.toml")
+    res = ihi.import_hull(mm, 8.0, output=py_out, units="mm")
+    a, b = ihi.load_hull(cli_out), ihi.load_hull(py_out)
+    assert a.length == b.length and a.beam == b.beam and a.mass == b.mass
+    assert (a.starboard == b.starboard).all()
+    assert abs(res["hull"].length - a.length) < 1e-8 * a.length and res["volume_m3"] > 0  # the file has 9 digits
+    # read in metres by mistake: the millimetre mesh is refused with the length read and --units
+    with pytest.raises(ihi.InputError, match="units"):
+        ihi.import_hull(mm, 8.0)

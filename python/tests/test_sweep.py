@@ -3,6 +3,7 @@ localhost), with a failing case, a killed worker and a resumed folder."""
 import json
 import os
 import signal
+import sys
 import threading
 import time
 
@@ -156,3 +157,35 @@ def test_monte_carlo_samples_are_deterministic(client):
         ihi.sweep_cases(STRAIGHT, samples=3, distributions={"ice.thickness": ("uniform", 0.05, 0.03)})
     with pytest.raises(ihi.InputError, match="either a grid or samples"):
         ihi.sweep_cases(STRAIGHT)
+
+
+def test_resume_reruns_failed_cases(out_dir):
+    grid = {"ice.thickness": [0.03, -1.0]}
+    first = ihi.sweep(STRAIGHT, grid, results_dir=out_dir)
+    assert first.loc[0, "error"] is None and "ice.thickness" in first.loc[1, "error"]
+    # forge the failure's record: were it kept, the forged message would come back
+    path = os.path.join(out_dir, "cases", "case_00001.json")
+    with open(path) as f:
+        rec = json.load(f)
+    rec["error"] = "forged"
+    with open(path, "w") as f:
+        json.dump(rec, f)
+    again = ihi.sweep(STRAIGHT, grid, results_dir=out_dir)
+    assert again.loc[1, "error"] != "forged" and "ice.thickness" in again.loc[1, "error"]
+
+
+def test_progress_plain_lines_without_tqdm(monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # import tqdm raises ImportError
+    ihi.sweep(STRAIGHT, {"ice.thickness": [0.03, 0.04]}, threads=1, progress=True)
+    err = capsys.readouterr().err.splitlines()
+    lines = [ln for ln in err if ln.startswith("ihi.sweep: [")]
+    assert len(lines) == 2 and lines[0].startswith("ihi.sweep: [1/2] case_0000") and "0 failed" in lines[0], err
+    ihi.sweep(STRAIGHT, {"ice.thickness": [0.03]}, threads=1)
+    assert "ihi.sweep" not in capsys.readouterr().err  # off by default
+
+
+def test_progress_bar_with_tqdm(capsys):
+    pytest.importorskip("tqdm")
+    ihi.sweep(STRAIGHT, {"ice.thickness": [0.03, 0.04]}, threads=1, progress=True)
+    err = capsys.readouterr().err
+    assert "ihi.sweep" in err and "2/2" in err, err
