@@ -38,6 +38,12 @@ add_library(ihi STATIC
   src/model.cpp
   src/options.cpp
   src/simulation.cpp
+  src/sim/channel_update.cpp
+  src/sim/contacts.cpp
+  src/sim/force_stages.cpp
+  src/sim/integrator.cpp
+  src/sim/simulation_state.cpp
+  src/sim/warnings.cpp
   src/statistics.cpp
   src/series_statistics.cpp
   src/spectrum.cpp

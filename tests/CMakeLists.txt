@@ -60,6 +60,7 @@ ihi_add_test_executable(ihi_integration_tests integration
   scaling_test.cpp
   convergence_test.cpp
   cusp_cycle_run_test.cpp
+  golden_test.cpp
   ice_field_test.cpp
   presawn_test.cpp
   dynamics/free_manoeuvre_test.cpp
