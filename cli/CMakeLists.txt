@@ -15,6 +15,8 @@ ihi_enable_warnings(ihi_cli)
 # where the CLI looks for relative paths that are not found from the current directory.
 include(GNUInstallDirs)
 target_compile_definitions(ihi_cli PRIVATE IHI_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/ihi" IHI_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}")
+# The build tree's binary also finds the data of the source tree it was built from (not installed).
+target_compile_definitions(ihi_cli PRIVATE IHI_SOURCE_TREE="${PROJECT_SOURCE_DIR}" IHI_BUILD_BINDIR="${CMAKE_CURRENT_BINARY_DIR}")
 install(TARGETS ihi_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/hulls ${PROJECT_SOURCE_DIR}/validation ${PROJECT_SOURCE_DIR}/examples
         DESTINATION ${CMAKE_INSTALL_DATADIR}/ihi

@@ -23,6 +23,12 @@ std::vector<std::string> data_search_path() {
         const fs::path data = prefix / IHI_INSTALL_DATADIR;
         if (fs::is_directory(data, ec)) out.push_back(data.string());
     }
+#if defined(IHI_SOURCE_TREE) && defined(IHI_BUILD_BINDIR)
+    // The build tree's binary (not an installed one): the source tree it was built from.
+    if (!ec && fs::equivalent(exe.parent_path(), IHI_BUILD_BINDIR, ec) &&
+        fs::is_directory(fs::path(IHI_SOURCE_TREE) / "validation", ec))
+        out.emplace_back(IHI_SOURCE_TREE);
+#endif
     return out;
 }
 
@@ -42,7 +48,12 @@ std::string not_found_hint(const std::string& path) {
     std::string s = " (a relative path, resolved against the working directory " + fs::current_path(ec).string();
     const char* env = std::getenv("IHI_DATA_DIR");
     for (const std::string& dir : data_search_path())
-        s += (env && *env && dir == env ? ", then $IHI_DATA_DIR " : ", then the installed data folder ") + dir;
+        s += (env && *env && dir == env ? ", then $IHI_DATA_DIR "
+#ifdef IHI_SOURCE_TREE
+              : dir == IHI_SOURCE_TREE ? ", then the source tree of this build "
+#endif
+                                       : ", then the installed data folder ") +
+             dir;
     return s + ")";
 }
 

@@ -7,7 +7,7 @@ struct fmu_options {
     std::string out;
     std::string variant = "auto";  ///< host, free or auto (free for a free manoeuvre, else host)
     std::string binary;            ///< the ihi_fmu.so to package (default: found beside the ihi executable)
-    bool variables_table = false;  ///< print the variables tables (README) instead
+    bool variables_table = false;  ///< print the variables tables (docs/fmu.md) instead
 };
 
 int run_fmu(const fmu_options& o);

@@ -1,4 +1,4 @@
-// modelDescription.xml, OspModelDescription.xml, the README table and documentation/index.html,
+// modelDescription.xml, OspModelDescription.xml, the docs/fmu.md table and documentation/index.html,
 // all from the one variables table.
 #include "fmu_documents.hpp"
 

@@ -10,7 +10,7 @@ namespace ihi::fmu {
 std::string model_description_xml(variant v, const scenario& s, const std::string& guid, const std::string& generation_time);
 /// OspModelDescription.xml (OSP interface specification 1.0.1): the mechanical ports and groups.
 std::string osp_model_description_xml(variant v);
-/// The variables as a Markdown table (README) and as an HTML document (documentation/index.html).
+/// The variables as a Markdown table (docs/fmu.md) and as an HTML document (documentation/index.html).
 std::string variables_markdown(variant v);
 std::string documentation_html(variant v, const scenario& s);
 

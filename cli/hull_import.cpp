@@ -93,8 +93,9 @@ void publish(const std::string& path, const std::function<void(const std::string
 }
 
 void add_import_options(CLI::App* c, import_flags& f) {
-    c->add_option("--draught-m", f.draught,
-                  "draught T [m of the source] above its lowest point, at the middle of its length")
+    c->add_option(
+         "--draught-m", f.draught,
+         "draught T [m, at the source's scale, after --units] above its lowest point, at the middle of its length")
         ->required();
     c->add_option("--trim-deg", f.trim_deg,
                   "trim angle [deg], > 0 by the stern (bow up); about the draught's reference point (default 0)");
@@ -111,8 +112,9 @@ void add_import_options(CLI::App* c, import_flags& f) {
         "the source's own scale ratio, e.g. 21.8 for a tank model's mesh at model scale (default 1: full scale)");
     c->add_option("--density-kgpm3", f.density, "water density at the written scale [kg/m^3] (default 1025)");
     c->add_option("--segments", f.segments, "waterline segments per side (default 160)");
-    c->add_option("--band-m", f.band,
-                  "half-height of the band the hull normals are averaged over [m of the source] (default 1 % of L)");
+    c->add_option(
+        "--band-m", f.band,
+        "half-height of the band the hull normals are averaged over [m, at the source's scale] (default 1 % of L)");
     c->add_option("--gyration-radius-rel", f.k_rel,
                   "yaw radius of gyration / L for the inertia estimate (default 0.25)");
     c->add_option("--yaw-inertia-kgm2", f.inertia, "yaw inertia [kg m^2], replaces the estimate");

@@ -319,14 +319,16 @@ int main(int argc, char** argv) {
     fmu_options fo;
     fmu->add_option("scenario", fo.scenario, "scenario file (TOML): hull, ice, options, dt; dynamics for the free variant");
     fmu->add_option("-o,--output", fo.out, "FMU file to write (NAME.fmu; NAME_OspModelDescription.xml is written beside it)");
-    fmu->add_flag("--variables-table", fo.variables_table, "print the variables of both variants as the README's Markdown tables and exit");
+    fmu->add_flag("--variables-table", fo.variables_table,
+                  "print the variables of both variants as the Markdown tables of docs/fmu.md and exit");
     fmu->add_option("--variant", fo.variant, "host (the simulator owns the dynamics), free (ihi integrates the ship) or auto (default: free for a free manoeuvre)");
     fmu->add_option("--binary", fo.binary, "the ihi_fmu.so to package (default: the one built or installed with this ihi)");
     sweep_command swc;
     register_sweep(app, swc);
     auto* opts = app.add_subcommand("options", "list the model options of a scenario's [options] table: key, default, allowed range, meaning");
     bool opts_markdown = false, opts_toml = false;
-    opts->add_flag("--markdown", opts_markdown, "as the README's Markdown tables (generated from the library's table of options)");
+    opts->add_flag("--markdown", opts_markdown,
+                   "as the Markdown tables of docs/options.md (generated from the library's table of options)");
     opts->add_flag("--toml", opts_toml, "the defaults as an [options] table that a scenario takes as it is");
 
     CLI11_PARSE(app, argc, argv);

@@ -98,6 +98,37 @@ std::string row_key(const ihi::sweep_case& c) {
     return k + ",";
 }
 
+// The cell after the case, name and `n_values` value cells of a table row (its status), reading
+// quoted cells as csv_cell() writes them.
+std::string status_cell(const std::string& row, std::size_t n_values) {
+    std::size_t cell = 0, i = 0;
+    const std::size_t want = 2 + n_values;
+    std::string text;
+    while (i < row.size()) {
+        text.clear();
+        if (row[i] == '"') {
+            for (++i; i < row.size(); ++i) {
+                if (row[i] == '"' && i + 1 < row.size() && row[i + 1] == '"') {
+                    text += '"';
+                    ++i;
+                } else if (row[i] == '"') {
+                    ++i;
+                    break;
+                } else {
+                    text += row[i];
+                }
+            }
+        } else {
+            while (i < row.size() && row[i] != ',' && row[i] != '\n') text += row[i++];
+        }
+        if (cell == want) return text;
+        if (i >= row.size() || row[i] != ',') break;
+        ++i;
+        ++cell;
+    }
+    return "";
+}
+
 // The status cell of a case file's row ("ok" or "error"), after its key cells.
 bool row_ok(const std::string& row, const ihi::sweep_case& c) { return row.compare(row_key(c).size(), 3, "ok,") == 0; }
 
@@ -127,7 +158,7 @@ std::string changed_inputs(const nlohmann::json& old, const std::vector<ihi::swe
     return out;
 }
 
-// Exit codes of `ihi sweep` (README "Sweeps"): 0 every case ran, 3 some failed, 4 all failed;
+// Exit codes of `ihi sweep` (docs/sweeps.md): 0 every case ran, 3 some failed, 4 all failed;
 // 2 bad input (before any case ran), 130 interrupted.
 constexpr int exit_some_failed = 3, exit_all_failed = 4;
 
@@ -159,16 +190,22 @@ int run_shard(const sweep_command& o) {
             throw ihi::error(ihi::errc::invalid_input, fmt::format("{}: holds another sweep or shard (allowed: the same sweep file "
                                                                    "and --shard to resume, or a new directory)", dir.string()));
         const std::string changed = changed_inputs(old.contains("inputs") ? old["inputs"] : nlohmann::json(), inputs);
-        if (!changed.empty() && !o.restart) {
-            std::size_t finished = 0;
-            for (const auto* c : mine) finished += fs::exists(cases / (c->name + ".csv")) ? 1 : 0;
+        // Only the cases that ran are stale after a change; failed cases run again anyway.
+        std::size_t ran_ok = 0;
+        for (const auto* c : mine) {
+            const fs::path f = cases / (c->name + ".csv");
+            if (fs::exists(f)) {
+                const std::string text = read_text(f);
+                ran_ok += text.size() > header.size() && row_ok(text.substr(header.size()), *c) ? 1 : 0;
+            }
+        }
+        if (!changed.empty() && !o.restart && ran_ok > 0)
             throw ihi::error(
                 ihi::errc::invalid_input,
-                fmt::format("{}: the sweep's inputs changed since its {} finished case(s) ran: {}; their rows would be "
+                fmt::format("{}: the sweep's inputs changed since {} of its cases ran: {}; their rows would be "
                             "stale (allowed: start over with `ihi sweep {} -o {} --restart`, which re-runs every case, "
                             "or give a new -o directory, or restore the inputs)",
-                            dir.string(), finished, changed, o.file, o.out));
-        }
+                            dir.string(), ran_ok, changed, o.file, o.out));
     }
     if (o.restart) {  // start over: the old cases and tables go, the manifest is rewritten below
         fs::remove_all(cases, ec);
@@ -178,7 +215,7 @@ int run_shard(const sweep_command& o) {
     fs::create_directories(cases, ec);
     if (!fs::is_directory(cases))
         throw ihi::error(ihi::errc::io_error, cases.string() + ": cannot create the directory");
-    if (!fs::exists(manifest)) write_atomically(manifest, m.dump(2) + "\n");
+    write_atomically(manifest, m.dump(2) + "\n");  // with today's inputs
     // Resume: a case whose file exists (written only when the case ended) and that ran is done;
     // a case that failed runs again (the inputs are the same, so a failure from a since-fixed
     // file shows up as a change above, not here).
@@ -192,8 +229,21 @@ int run_shard(const sweep_command& o) {
             continue;
         }
         const std::string text = read_text(f);
-        if (text.compare(0, header.size(), header) != 0 || text.compare(header.size(), row_key(*mine[k]).size(), row_key(*mine[k])) != 0)
+        if (text.compare(0, header.size(), header) != 0)
             throw ihi::error(ihi::errc::invalid_input, fmt::format("{}: is a case of another sweep (allowed: a new directory)", f.string()));
+        const bool same_values = text.compare(header.size(), row_key(*mine[k]).size(), row_key(*mine[k])) == 0;
+        const bool was_error = status_cell(text.substr(header.size()), mine[k]->values.size()) == "error";
+        if (!same_values && !was_error)
+            throw ihi::error(
+                ihi::errc::invalid_input,
+                fmt::format("{}: ran with other values of the sweep file (allowed: the values it ran with, "
+                            "--restart to run every case again, or a new directory)",
+                            f.string()));
+        if (!same_values) {  // a failed case given new values: it runs again
+            ++rerun;
+            todo.push_back(k);
+            continue;
+        }
         rows[k] = text.substr(header.size());
         if (row_ok(rows[k], *mine[k])) {
             ++earlier;
@@ -238,8 +288,9 @@ int run_shard(const sweep_command& o) {
     fmt::print(stderr, "ihi sweep: {} of {} case(s) failed ({}); the first error ({}): {}\n", failures.size(),
                mine.size(), names, all[failures.front().first].name, failures.front().second);
     fmt::print(stderr,
-               "ihi sweep: their rows in {} have status \"error\"; fix the cause and run the same command again "
-               "to re-run them (exit code {})\n",
+               "ihi sweep: their rows in {} have status \"error\"; fix the cause and run the same command again: the "
+               "failed cases run again (a fix in the base scenario or a file it names needs --restart once other cases "
+               "have run) (exit code {})\n",
                (dir / "results.csv").string(), every ? exit_all_failed : exit_some_failed);
     return every ? exit_all_failed : exit_some_failed;
 }

@@ -297,7 +297,9 @@ std::vector<check_row> numerical_checks(const std::vector<check_def>& checks, co
             qs.push_back({"Y", a.total.Y.mean, b.total.Y.mean, 1.0});
             qs.push_back({"N", a.total.N.mean, b.total.N.mean, 1.0});
         }
-        if (froude) qs.push_back({"channel width", a.channel_width_mean, b.channel_width_mean, lam});
+        // (a width of 0 is no sample in the window: nothing to compare)
+        if (froude && a.channel_width_mean > 0.0 && b.channel_width_mean > 0.0)
+            qs.push_back({"channel width", a.channel_width_mean, b.channel_width_mean, lam});
         for (const auto& x : qs) {
             check_row r{c.what + " (" + c.base_id + ")", x.name, x.ra, x.rb / x.scale, 0, froude ? 0.01 : 0.02, false};
             r.deviation = r.reference != 0 ? (r.value - r.reference) / std::abs(r.reference) : 0.0;

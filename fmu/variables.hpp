@@ -1,7 +1,7 @@
 #pragma once
 /// @file variables.hpp  The one table of the FMU's variables (both variants) and their start values
 /// from a scenario. The FMU binary serves exactly the value references of this table; `ihi fmu`
-/// writes modelDescription.xml, OspModelDescription.xml and the README / documentation tables
+/// writes modelDescription.xml, OspModelDescription.xml and the docs/fmu.md / documentation tables
 /// from it (cli/fmu_documents.hpp), so the XML writers are not part of the FMU binary.
 #include <array>
 #include <cstdint>
@@ -114,7 +114,7 @@ std::string ice_variable_name(const std::string& field);
 motion_sample get_state(const values& v, real_id first);
 void put_state(values& v, real_id first, const motion_sample& m);
 
-/// The rule that maps a communication step onto model steps (documented in the README).
+/// The rule that maps a communication step onto model steps (documented in docs/fmu.md).
 /// Returns the number of model steps the model takes so that its time stays the multiple of dt
 /// nearest to the communication point t_end (measured from the start time t0).
 std::int64_t model_steps_to(double t0, double t_end, double dt, std::int64_t steps_done);

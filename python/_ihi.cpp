@@ -1,4 +1,4 @@
-// The `ihi._ihi` extension: pybind11 bindings of the C++ API (README "Python"). The pure Python
+// The `ihi._ihi` extension: pybind11 bindings of the C++ API (docs/python.md). The pure Python
 // layer (python/ihi/) adds the conveniences: Result, sweeps, Dask, pandas.
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -703,7 +703,10 @@ PYBIND11_MODULE(_ihi, m) {
             }
         }
         py::list out;
-        for (const auto& c : ihi::expand_sweep(def)) {
+        const std::vector<ihi::sweep_case> cases = ihi::expand_sweep(def);
+        // Before any case runs: the swept keys are keys of the scenario (as `ihi sweep` checks them).
+        if (!cases.empty()) ihi::check_sweep_keys(def, cases.front());
+        for (const auto& c : cases) {
             py::list values;
             for (const auto& v : c.values) values.append(py::make_tuple(v.key, v.toml, v.text));
             out.append(py::make_tuple(c.index, c.name, values));

@@ -924,7 +924,9 @@ TEST(CliNaval, IceFieldRunsEchoTheirSourcesAndWarn) {
     EXPECT_EQ(ec["track"]["points_m"], nlohmann::json::parse("[[20.0, 0.0], [30.0, 0.0]]"));
     EXPECT_EQ(j["warnings"]["ice_edge_not_ahead"], 1);
     EXPECT_EQ(j["warnings"]["steady_window_from_t0"], 1);
-    EXPECT_EQ(j["warning_notes"].size(), 2u);
+    // (and no channel width in the 20 s run's window: the last waterline length is not sampled)
+    EXPECT_EQ(j["warnings"]["channel_width_no_samples"], 1);
+    EXPECT_EQ(j["warning_notes"].size(), 3u);
     EXPECT_EQ(j["window"]["reason"], "default: 1.5 L / V from t = 0; the ice does not start at the stem: set [output] steady_from");
     EXPECT_NE(j["cross_check"]["lindqvist_1989"]["note"].get<std::string>().find("background [ice] only"), std::string::npos);
     // The plain run has none of these.

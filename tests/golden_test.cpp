@@ -52,15 +52,15 @@ TEST(Golden, StraightAheadHeadlineNumbersAndSeries) {
     EXPECT_NEAR(r.result.breaking.X.mean, -87.4, 0.05);
     EXPECT_NEAR(r.result.clearing.X.mean, -2.9, 0.05);
     EXPECT_NEAR(r.result.buoyancy.X.mean, -12.5, 0.05);
-    EXPECT_EQ(series_hash(r), "bd2f5ad92f3acc6f") << "straight_v030: a result bit moved";
+    EXPECT_EQ(series_hash(r), "15fa94e671924bbe") << "straight_v030: a result bit moved";
 }
 
 TEST(Golden, TurnR10Series) {
     const run_record r = run_case("turn_r10_v030");
-    EXPECT_EQ(series_hash(r), "d46d7a4e70024e01") << "turn_r10_v030: a result bit moved";
+    EXPECT_EQ(series_hash(r), "c2989736593dc021") << "turn_r10_v030: a result bit moved";
 }
 
 TEST(Golden, PureSwaySeries) {
     const run_record r = run_case("pure_sway_v060");
-    EXPECT_EQ(series_hash(r), "ab05636ef97ca45e") << "pure_sway_v060: a result bit moved";
+    EXPECT_EQ(series_hash(r), "d7fb75a4dff200c4") << "pure_sway_v060: a result bit moved";
 }

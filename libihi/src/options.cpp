@@ -1,4 +1,4 @@
-// The table of model options (ihi/options.hpp): reading, validation, echo and the README's
+// The table of model options (ihi/options.hpp): reading, validation, echo and docs/options.md's
 // tables all come from here.
 #include "ihi/options.hpp"
 

@@ -69,6 +69,9 @@ series_statistics window_statistics(std::size_t channels, std::size_t n, double 
         s.p5 = p5[c];
         s.min = lo[c];
         s.max = hi[c];
+        // The sum's rounding may put the mean of a (nearly) constant load a few ulp outside its
+        // range: the mean of values in [min, max] is in [min, max].
+        s.mean = std::min(std::max(s.mean, lo[c]), hi[c]);
         const double scale = std::max(std::abs(lo[c]), std::abs(hi[c]));
         s.dominant_frequency =
             out.psd && s.std > 1e-9 * scale ? out.psd->dominant_frequency(c) : std::numeric_limits<double>::quiet_NaN();

@@ -47,7 +47,7 @@ def test_run_summary_equals_the_cpp_api_bit_for_bit(path):
     _, ref = reference(path, 0)
     r = ihi.run(path)
     for k, v in ref.items():
-        assert r.summary[k] == v, k
+        assert r.summary[k] == v or (math.isnan(r.summary[k]) and math.isnan(v)), k  # NaN: no channel width sample
     assert r.summary["X_total_mean_N"] < 0.0
 
 

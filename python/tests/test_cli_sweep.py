@@ -150,7 +150,7 @@ def test_resume_reruns_failures_and_refuses_a_changed_base(out_dir):
     before = read(os.path.join(out, "results.csv"))
     write(base, open(base).read().replace("duration = ", "# edited\nduration = "))
     r = ihi_cli("sweep", sweep, "-o", out)
-    assert r.returncode == 2 and "the sweep's inputs changed since its 4 finished case(s) ran" in r.stderr, r.stderr
+    assert r.returncode == 2 and "the sweep's inputs changed since 2 of its cases ran" in r.stderr, r.stderr
     assert base in r.stderr and "--restart" in r.stderr
     assert read(os.path.join(out, "results.csv")) == before
     # a file the base names (the hull) counts too

@@ -189,3 +189,10 @@ def test_progress_bar_with_tqdm(capsys):
     ihi.sweep(STRAIGHT, {"ice.thickness": [0.03, 0.04]}, threads=1, progress=True)
     err = capsys.readouterr().err
     assert "ihi.sweep" in err and "2/2" in err, err
+
+
+def test_sweep_keys_are_checked_before_any_case_runs():
+    with pytest.raises(ihi.InputError, match=r"grid\.ice\.thicknes: not a key of the scenario: unknown key \(allowed: "):
+        ihi.sweep(STRAIGHT, {"ice.thicknes": [0.03, 0.04]})
+    with pytest.raises(ihi.InputError, match=r"samples\.ice\.thicknes"):
+        ihi.sweep_cases(STRAIGHT, samples=3, distributions={"ice.thicknes": ("uniform", 0.03, 0.05)})

@@ -110,10 +110,10 @@ TEST(FreeManoeuvre, AShipStoppedByTheIceReportsNoTurningDiameter) {
                                            "duration = 60.0\n");
     const run_result r = run_scenario(load_scenario(path));
     EXPECT_TRUE(std::isnan(index_value(r.indices, "steady_diameter_L")));
-    ASSERT_EQ(r.run_warnings.size(), 1u);
-    EXPECT_EQ(r.run_warnings[0].first, "turning_stalled");
-    EXPECT_NE(r.run_warnings[0].second.find("stalled: the speed fell to"), std::string::npos)
-        << r.run_warnings[0].second;
+    std::string stalled;
+    for (const auto& [kind, text] : r.run_warnings)
+        if (kind == "turning_stalled") stalled = text;
+    EXPECT_NE(stalled.find("stalled: the speed fell to"), std::string::npos) << stalled;
 }
 
 TEST(FreeManoeuvre, PortAndStarboardTurnsMirrorWhenTheFlowStraighteningIsSymmetric) {

@@ -2,7 +2,7 @@
 /// @file model.hpp  model_def (what the user chooses) -> model (validated, immutable, shareable).
 ///
 /// Every place where docs/model.md offers a choice or a guess is a named option here, with the
-/// default stated; README.md lists them with their provenance.
+/// default stated; docs/options.md lists them with their provenance.
 #include <cstdint>
 #include <limits>
 #include <memory>

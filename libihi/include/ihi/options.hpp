@@ -4,7 +4,7 @@
 /// The table is the single description of every option: the scenario reader reads `[options]`
 /// by it, make_model() validates by it (so a C++ embedder gets the file's ranges, NaN included),
 /// summary.json echoes by it (an `[options]` table that reads back to the same options), and the
-/// README's option tables are generated from it (`ihi options --markdown`, checked by a test).
+/// docs/options.md's option tables are generated from it (`ihi options --markdown`, checked by a test).
 /// The key of an option is the name of its member of model_options and its key in `[options]`;
 /// an angle is a member in radians and a key `KEY_deg` (or `KEY_rad`) in files.
 #include <functional>
@@ -49,7 +49,7 @@ struct option_info {
     std::string allowed() const;
 };
 
-/// Every model option, grouped by module, in the order of the README's tables.
+/// Every model option, grouped by module, in the order of docs/options.md's tables.
 const std::vector<option_info>& model_option_table();
 
 /// The option with this key (member name or file key); null if none.
@@ -66,11 +66,11 @@ void check_model_options(const model_options& o);
 /// degree conversion).
 std::string options_toml(const model_options& o);
 
-/// The default of an option as the README shows it ("true", "local_edge", "1.6 breaking
+/// The default of an option as docs/options.md shows it ("true", "local_edge", "1.6 breaking
 /// lengths", "derived").
 std::string option_default_text(const option_info& d);
 
-/// The README's option tables (Markdown, one table per module), generated from the table.
+/// The docs/options.md's option tables (Markdown, one table per module), generated from the table.
 std::string options_markdown();
 
 }  // namespace ihi

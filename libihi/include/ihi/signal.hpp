@@ -1,6 +1,6 @@
 #pragma once
 /// @file signal.hpp  Smoothing of load time series: the trailing moving mean of `[output] smoothing_s`
-/// (README "Outputs"; docs/architecture.md §5). Raw loads stay available beside the smoothed ones.
+/// (docs/outputs.md; docs/architecture.md §5). Raw loads stay available beside the smoothed ones.
 #include <cstddef>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file sweep.hpp  Parameter sweeps: a base scenario, a grid or Monte-Carlo samples over dotted
-/// scenario keys, each case a deterministic, named sub-run (README "Sweeps").
+/// scenario keys, each case a deterministic, named sub-run (docs/sweeps.md).
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -63,7 +63,7 @@ struct sweep_case {
 /// Checks `def` (throws ihi::error{errc::invalid_input}) and lists its cases in order.
 std::vector<sweep_case> expand_sweep(const sweep_def& def);
 
-/// Loads a sweep file (README "Sweeps"); `base` resolves against the file's folder.
+/// Loads a sweep file (docs/sweeps.md); `base` resolves against the file's folder.
 /// Throws ihi::error{errc::invalid_input} with `FILE:LINE:COL: KEY: problem (allowed: ...)`.
 sweep_def load_sweep(const std::string& path);
 
@@ -81,7 +81,8 @@ struct sweep_input {
     std::string hash;
 };
 
-/// What a sweep's results depend on: the sweep file, the base scenario and every file the base
+/// What a sweep's results depend on besides its own keys and values (which the table checks case by
+/// case): the base scenario and every file the base
 /// names (hull, dynamics, tables, channel and grid files; scenario::input_files of `first`'s
 /// scenario), each with the hash of its contents. A resumed sweep compares them with the ones it
 /// started with. Throws ihi::error if a file cannot be read.

@@ -2,7 +2,7 @@
 // Yoshimura 2015, "Introduction of MMG standard method for ship maneuvering predictions",
 // J Mar Sci Technol 20:37-52, eqs. 1-3 (motion), 8-10 (hull), 11-16 (propeller), 17-27 (rudder)).
 //
-// Low-speed form (README "Free manoeuvres"): every MMG term is written dimensionally,
+// Low-speed form (docs/scenarios.md "Free manoeuvres"): every MMG term is written dimensionally,
 // (1/2) rho L d U^2 X'(v', r') with v' = v/U and r' = rL/U becomes a polynomial in (u, v, rL)
 // divided by a power of U. Terms of total degree <= 2 carry no 1/U; the degree-3 and degree-4
 // terms carry 1/U and 1/U^2 but are bounded by |v| or v^2 where they contain v at least twice

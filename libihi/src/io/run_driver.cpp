@@ -41,8 +41,8 @@ resultant_stats resultant_of(std::size_t n, const force_stats& total, double dt,
     });
     out.magnitude = m.stats[0];
     if (total.X.mean != 0.0 || total.Y.mean != 0.0)
-        out.dir_body_deg = units::rad_to_deg(std::atan2(total.Y.mean, total.X.mean));
-    if (ex != 0.0 || ey != 0.0) out.dir_earth_deg = units::rad_to_deg(std::atan2(ey, ex));
+        out.dir_body_deg = units::rad_to_deg(std::atan2(total.Y.mean + 0.0, total.X.mean));
+    if (ex != 0.0 || ey != 0.0) out.dir_earth_deg = units::rad_to_deg(std::atan2(ey + 0.0, ex));
     return out;
 }
 
@@ -474,6 +474,14 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
         r.channel_width_max = std::max(r.channel_width_max, w);
     }
     if (out.n_widths_steady > 0) r.channel_width_mean = width_sum / static_cast<double>(out.n_widths_steady);
+    if (out.n_widths_steady == 0 && out.n_widths + out.n_widths_open_water > 0 && !m->def().open_water)
+        r.run_warnings.emplace_back(
+            "channel_width_no_samples",
+            fmt::format(
+                "channel width: no sample in the statistics window ({:g} s .. {:g} s): widths are measured up to "
+                "one waterline length behind the final position, where the channel is complete; the width is "
+                "not reported (lengthen the run or start the window earlier)",
+                s.output.steady_from, steady_to));
 
     // Free manoeuvres: the standard indices, the IMO criteria and the speed reached.
     if (s.free) {

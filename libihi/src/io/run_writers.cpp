@@ -31,7 +31,7 @@ void write_file(const fs::path& p, const std::string& content) {
     if (!out) throw error(errc::io_error, p.string() + ": write failed (disk full?)");
 }
 
-// The columns of timeseries.csv (README "Outputs"), in order: one list for the file and for
+// The columns of timeseries.csv (docs/outputs.md), in order: one list for the file and for
 // run_record::columns (Python's to_pandas), so that the two cannot drift apart.
 timeseries_layout::timeseries_layout(const scenario& s) {
     auto add = [&](std::string name, column_kind k) {
@@ -101,7 +101,8 @@ void timeseries_layout::values(const step_row& r, const force_breakdown* smoothe
         for (int b = 0; b < 2; ++b)
             for (int m = 1; m < 4; ++m) out.push_back(static_cast<double>(c.n[a][b][m]));
     const double F = std::hypot(f.total.X, f.total.Y);
-    const double dir_body = F > 0.0 ? units::rad_to_deg(std::atan2(f.total.Y, f.total.X)) : std::nan("");
+    // (+ 0.0: a load of Y = -0 astern points to +180 deg, not -180: the range is (-180, 180])
+    const double dir_body = F > 0.0 ? units::rad_to_deg(std::atan2(f.total.Y + 0.0, f.total.X)) : std::nan("");
     out.insert(out.end(), {F, dir_body, F > 0.0 ? load_direction_earth_deg(dir_body, q.psi) : std::nan("")});
     if (free_) {
         if (r.a && r.h) {
@@ -147,10 +148,8 @@ void timeseries_layout::values(const step_row& r, const force_breakdown* smoothe
 }
 
 double load_direction_earth_deg(double dir_body_deg, double psi) {
-    double d = dir_body_deg + units::rad_to_deg(psi);
-    d = std::fmod(d + 180.0, 360.0);
-    if (d < 0.0) d += 360.0;
-    return d - 180.0;  // (-180, 180], as the body direction
+    const double d = std::remainder(dir_body_deg + units::rad_to_deg(psi), 360.0);  // [-180, 180]
+    return d == -180.0 ? 180.0 : d;  // (-180, 180], as the body direction
 }
 
 timeseries_writer::timeseries_writer(const fs::path& path, const scenario& s) : path_(path), layout_(s) {
@@ -933,15 +932,18 @@ std::string summary_json(const scenario& s, const model& m, const run_state& st)
         {"timeseries_every", s.output.timeseries_every},
         {"snapshot_every_s", s.output.snapshot_every},
         {"width_spacing_m", s.output.width_spacing > 0.0 ? s.output.width_spacing : m.mean_segment_length()}};
+    // No width sample in the window (it ends within a waterline length of the run's end): null, not 0.
+    auto width = [&](double w) { return st.n_widths_steady > 0 ? nlohmann::json(w) : nlohmann::json(nullptr); };
     j["channel"] = {
-        {"width_mean_m", r.channel_width_mean},
-        {"width_min_m", r.channel_width_min},
-        {"width_max_m", r.channel_width_max},
+        {"width_mean_m", width(r.channel_width_mean)},
+        {"width_min_m", width(r.channel_width_min)},
+        {"width_max_m", width(r.channel_width_max)},
         {"width_samples", st.n_widths_steady},
         {"width_samples_left_out", st.n_widths_open_water},
         {"width_rule",
          "across the course of the centre of mass, on the final channel; samples in the open water of t = 0 "
-         "(the water before the ice edge) are left out: no channel was cut there"},
+         "(the water before the ice edge) are left out: no channel was cut there; the last waterline length of "
+         "the track is not sampled (the channel beside the hull is still being cut)"},
         {"updates", r.channel_updates}};
     if (s.free) {
         nlohmann::json idx = nlohmann::json::object();

@@ -1,4 +1,4 @@
-// Parameter sweeps (README "Sweeps"): sweep files, the cases of a grid or of Monte-Carlo samples,
+// Parameter sweeps (docs/sweeps.md): sweep files, the cases of a grid or of Monte-Carlo samples,
 // the summary columns of a sweep table, and the case pool (run_case_pool, run_sweep).
 #include "ihi/sweep.hpp"
 
@@ -293,7 +293,15 @@ void check_sweep_keys(const sweep_def& def, const sweep_case& first) {
         const std::string problem = e.problem(), what = e.what();
         const key_at* bad = nullptr;
         std::string why;
-        for (const auto& k : keys) {
+        // A key given twice in two forms names the base's form (manoeuvre.speed_kn for a swept
+        // manoeuvre.speed): the swept key it belongs to is the one it extends, else one of its table.
+        std::vector<const key_at*> order;
+        for (const auto& k : keys)
+            if (starts_with(e.key(), k.key + "_") || starts_with(k.key, e.key() + "_")) order.push_back(&k);
+        for (const auto& k : keys)
+            if (std::find(order.begin(), order.end(), &k) == order.end()) order.push_back(&k);
+        for (const key_at* kp : order) {
+            const key_at& k = *kp;
             const bool unknown =
                 starts_with(problem, "unknown key") &&
                 (e.key() == k.key || starts_with(k.key, e.key() + ".") || starts_with(e.key(), k.key + "."));
@@ -333,7 +341,8 @@ std::vector<sweep_input> sweep_inputs(const sweep_def& def, const sweep_case& fi
         if (!seen.insert(abs).second) return;
         out.push_back({abs, fnv1a64(read_bytes(p))});
     };
-    if (!def.path.empty()) add(def.path);
+    // The sweep file itself is not an input here: its keys are in the table's header and each case's
+    // values in its row, both checked case by case on resume.
     add(def.base);
     // The files the base names (with the first case's values: a swept file name counts as named).
     std::vector<std::string> named;
@@ -379,9 +388,11 @@ std::vector<std::pair<std::string, double>> summary_columns(const run_result& r)
     out.emplace_back("F_total_p95_N", r.resultant.magnitude.p95);
     out.emplace_back("F_dir_body_deg", r.resultant.dir_body_deg);
     out.emplace_back("F_dir_earth_deg", r.resultant.dir_earth_deg);
-    out.emplace_back("channel_width_mean_m", r.channel_width_mean);
-    out.emplace_back("channel_width_min_m", r.channel_width_min);
-    out.emplace_back("channel_width_max_m", r.channel_width_max);
+    // A width of 0 is no sample in the window (a channel is never 0 m wide): NaN, not 0.
+    const double nan = std::nan("");
+    out.emplace_back("channel_width_mean_m", r.channel_width_mean > 0.0 ? r.channel_width_mean : nan);
+    out.emplace_back("channel_width_min_m", r.channel_width_mean > 0.0 ? r.channel_width_min : nan);
+    out.emplace_back("channel_width_max_m", r.channel_width_mean > 0.0 ? r.channel_width_max : nan);
     out.emplace_back("steady_from_s", r.steady_from);
     out.emplace_back("duration_s", r.duration);
     out.emplace_back("steps", static_cast<double>(r.steps));

@@ -1,4 +1,4 @@
-// The CSV tables of motions and controls (README.md "Manoeuvres", "Free manoeuvres"): files and
+// The CSV tables of motions and controls (docs/scenarios.md "Manoeuvres", "Free manoeuvres"): files and
 // units are read here; the laws they define are motion/ and dynamics/ (SI only).
 #include <algorithm>
 #include <atomic>

@@ -69,7 +69,7 @@ typedef struct ihi_controls {
  * friction) and preset IHI_ICE_PRESET_AUTOMATIC, completed by the model as the scenario reader
  * does: automatic = model ice for a model-scale hull, sea ice for a full-scale one; thickness and
  * flexural strength default to the Terry Fox tank ice (40 mm, 31.5 kPa at 1:21.8) Froude-scaled
- * to the hull (README, docs/model.md §8). */
+ * to the hull (docs/scenarios.md "Ice: presets and scale-aware defaults", docs/model.md §8). */
 typedef enum ihi_ice_preset { IHI_ICE_PRESET_AUTOMATIC = 0, IHI_ICE_PRESET_MODEL_ICE = 1, IHI_ICE_PRESET_SEA_ICE = 2 } ihi_ice_preset;
 typedef struct ihi_ice {
     double thickness;          /* h [m]; 0 = derived */
