@@ -178,3 +178,37 @@ def test_progress_lines_when_piped(out_dir):
     assert "elapsed, ~" in lines[0] and lines[-1].endswith("~00:00 left)")
     r = ihi_cli("sweep", SWEEP, "-o", os.path.join(out_dir, "q"), "-q")
     assert r.returncode == 0 and "ihi sweep: [" not in r.stderr
+
+
+def test_a_failed_case_takes_new_values_and_nothing_stale_runs_again(out_dir):
+    base_text = open(os.path.join(DATA, "straight_short.toml")).read().replace('hull = "', 'hull = "' + DATA + "/")
+    base = write(os.path.join(out_dir, "base.toml"), base_text)
+    sweep = write(os.path.join(out_dir, "s.toml"), f'base = "{base}"\n[grid]\n"ice.thickness" = [0.03, -1.0]\n')
+    out = os.path.join(out_dir, "o")
+    assert ihi_cli("sweep", sweep, "-o", out).returncode == 3
+    # the failed case's value fixed in the sweep file: it runs again, the other is kept
+    write(sweep, f'base = "{base}"\n[grid]\n"ice.thickness" = [0.03, 0.05]\n')
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 0 and "(1 run now of which 1 failed before, 1 done earlier, 0 failed)" in r.stdout, (r.stdout, r.stderr)
+    # a case that ran, given other values: refused
+    write(sweep, f'base = "{base}"\n[grid]\n"ice.thickness" = [0.04, 0.05]\n')
+    r = ihi_cli("sweep", sweep, "-o", out)
+    assert r.returncode == 2 and "ran with other values of the sweep file" in r.stderr, r.stderr
+    # every case failed because of the base: fixing the base needs no --restart (nothing is stale)
+    bad = write(os.path.join(out_dir, "bad.toml"), base_text.replace("[simulation]\ndt = 0.01", "[simulation]\ndt = -1.0"))
+    sweep2 = write(os.path.join(out_dir, "s2.toml"), f'base = "{bad}"\n[grid]\n"ice.thickness" = [0.03, 0.04]\n')
+    out2 = os.path.join(out_dir, "o2")
+    assert ihi_cli("sweep", sweep2, "-o", out2).returncode in (2, 4)
+    write(bad, base_text)
+    r = ihi_cli("sweep", sweep2, "-o", out2)
+    assert r.returncode == 0, (r.stdout, r.stderr)
+
+
+def test_speed_kn_conflict_names_the_swept_speed_among_other_keys(out_dir):
+    base = os.path.join(DATA, "straight_short.toml")
+    kn = write(os.path.join(out_dir, "kn.toml"), open(base).read().replace("speed = 0.3", "speed_kn = 0.58")
+               .replace('hull = "', 'hull = "' + DATA + "/"))
+    sweep = write(os.path.join(out_dir, "s.toml"),
+                  f'base = "{kn}"\n[grid]\n"manoeuvre.speed" = [0.2, 0.3]\n"manoeuvre.duration" = [6.0]\n')
+    r = ihi_cli("sweep", sweep, "-o", os.path.join(out_dir, "o"))
+    assert r.returncode == 2 and f"{sweep}:3:21: grid.manoeuvre.speed: the base scenario" in r.stderr, r.stderr
