@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "ihi/random.hpp"
 #include "options_file.hpp"
 #include "validate_sections.hpp"
 
@@ -19,14 +20,9 @@ namespace {
 
 [[noreturn]] void bad(const std::string& what) { throw ihi::error(ihi::errc::invalid_input, what); }
 
-// SplitMix64 (Steele, Lea & Flood 2014): a counter-based generator; each draw is a function of
+// SplitMix64 (ihi/random.hpp) as a counter-based generator: each draw is a function of
 // (seed, case, sample, input, draw) only, so it does not depend on threads, shards or order.
-std::uint64_t mix(std::uint64_t z) {
-    z += 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
+constexpr std::uint64_t mix(std::uint64_t z) { return ihi::random::splitmix64(z); }
 
 std::uint64_t hash_id(const std::string& id) {
     std::uint64_t h = 14695981039346656037ull;  // FNV-1a

@@ -10,6 +10,7 @@
 
 #include "ihi/calibration.hpp"
 #include "ihi/error.hpp"
+#include "ihi/random.hpp"
 
 namespace {
 
@@ -35,14 +36,8 @@ struct linear_problem {
 
 // A standard normal from a counter (splitmix64 + Box-Muller): the same numbers on every platform.
 double normal(std::uint64_t i) {
-    auto mix = [](std::uint64_t z) {
-        z += 0x9e3779b97f4a7c15ULL;
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    };
-    const double u1 = (static_cast<double>(mix(2 * i) >> 11) + 0.5) * 0x1.0p-53;
-    const double u2 = (static_cast<double>(mix(2 * i + 1) >> 11) + 0.5) * 0x1.0p-53;
+    const double u1 = ihi::random::open_unit(ihi::random::splitmix64(2 * i));
+    const double u2 = ihi::random::open_unit(ihi::random::splitmix64(2 * i + 1));
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "forces/cusp.hpp"  // standard_normal: the counter-based draws of the cusp scatter
 #include "ihi/error.hpp"
+#include "ihi/random.hpp"  // standard_normal: the counter-based draws
 
 namespace ihi {
 
@@ -58,7 +58,7 @@ std::vector<double> gaussian_field(std::uint64_t key, std::size_t nx, std::size_
     for (std::size_t J = 0; J < NY; ++J) {
         const long j = static_cast<long>(J) - M;
         for (std::size_t I = 0; I < NX; ++I)
-            row[I] = forces::standard_normal(key, noise_key(static_cast<long>(I) - M, j));
+            row[I] = random::standard_normal(key, noise_key(static_cast<long>(I) - M, j));
         for (std::size_t i = 0; i < nx; ++i) {
             double s = 0.0;
             for (std::size_t m = 0; m < a.size(); ++m) s += a[m] * row[i + m];

@@ -12,6 +12,7 @@
 #include "ihi/motion.hpp"
 #include "ihi/options.hpp"
 #include "ihi/output_directory.hpp"
+#include "ihi/random.hpp"
 #include "ihi/run.hpp"
 #include "ihi/scenario.hpp"
 #include "ihi/signal.hpp"

@@ -332,17 +332,4 @@ generalized_force buoyancy_pieces(const std::vector<broken_piece>& pieces, doubl
     return total;
 }
 
-double standard_normal(std::uint64_t seed, std::uint64_t n) noexcept {
-    auto mix = [](std::uint64_t z) {
-        z += 0x9e3779b97f4a7c15ull;
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    };
-    const std::uint64_t a = mix(seed * 0x100000001b3ull ^ (2 * n)), b = mix(seed * 0x100000001b3ull ^ (2 * n + 1));
-    const double u1 = (static_cast<double>(a >> 11) + 0.5) * 0x1.0p-53;
-    const double u2 = static_cast<double>(b >> 11) * 0x1.0p-53;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * units::pi * u2);
-}
-
 }  // namespace ihi::forces

@@ -8,6 +8,8 @@
 #include <functional>
 #include <vector>
 
+#include "ihi/random.hpp"
+
 #include "forces/modules.hpp"
 
 namespace ihi::forces {
@@ -107,6 +109,6 @@ generalized_force buoyancy_pieces(const std::vector<broken_piece>& pieces, doubl
                                   const module_context& ctx);
 
 /// A standard normal draw, deterministic in (seed, n) (counter-based: splitmix64 + Box-Muller).
-double standard_normal(std::uint64_t seed, std::uint64_t n) noexcept;
+using random::standard_normal;  // ihi/random.hpp: the one seeded generator
 
 }  // namespace ihi::forces

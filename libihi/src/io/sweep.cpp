@@ -15,8 +15,9 @@
 
 #include <fmt/format.h>
 
-#include "io/toml_reader.hpp"
 #include "ihi/error.hpp"
+#include "ihi/random.hpp"
+#include "io/toml_reader.hpp"
 
 namespace fs = std::filesystem;
 
@@ -53,19 +54,8 @@ std::vector<std::pair<std::string, std::string>> sweep_case::overrides() const {
 
 namespace {
 
-// splitmix64 (Steele, Lea & Flood 2014): a small generator whose stream for (seed, case) is the
-// same on every machine and in every shard.
-struct splitmix64 {
-    std::uint64_t state;
-    std::uint64_t next() {
-        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    // Uniform on [0, 1) with 53 random bits.
-    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
+// Each case draws from its own splitmix64 stream (ihi/random.hpp), the same on every machine and in every shard.
+using splitmix64 = random::splitmix64_stream;
 
 std::string cell_text(const std::string& toml_text) {
     // A string's cell is its content; anything else is its TOML text.
