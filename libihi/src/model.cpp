@@ -163,16 +163,6 @@ double distance_to_segment(const vec2& p, const vec2& a, const vec2& b) noexcept
     return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
 }
 
-// Crossing number: whether p lies inside the simple polygon r.
-bool inside_ring(const ring& r, const vec2& p) noexcept {
-    bool in = false;
-    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-        const vec2 &a = r[i], &b = r[j];
-        if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
-    }
-    return in;
-}
-
 // An invalid ice edge: `what: problem`, with the problem and the key as fields of the error, so a
 // reader can put its own file position in front.
 [[noreturn]] void fail_edge(const std::string& what, const std::string& problem) {
@@ -251,7 +241,7 @@ ring open_water_before_edge(const std::vector<vec2>& e, const vec2& start, doubl
             for (double c = std::ceil(sb) - 1.0; c > to; c -= 1.0)
                 r.push_back(corner[(static_cast<int>(c) % 4 + 4) % 4]);
         }
-        if (inside_ring(r, start)) {
+        if (geometry::ring_contains(r, start)) {
             best = std::move(r);
             break;
         }

@@ -98,5 +98,15 @@ bool is_simple(const ring& r);
 bool rings_overlap(const ring& a, const ring& b);
 /// Signed area (shoelace) [m^2], positive for CCW.
 double signed_area(const ring& r) noexcept;
+/// Whether p lies inside the simple polygon r (crossing number; a point exactly on the boundary
+/// may go either way). The one point-in-polygon test of the pipeline, the model and the readers.
+inline bool ring_contains(const ring& r, const vec2& p) noexcept {
+    bool in = false;
+    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+        const vec2 &a = r[i], &b = r[j];
+        if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+    }
+    return in;
+}
 
 }  // namespace ihi::geometry

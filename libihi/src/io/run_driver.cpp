@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "geometry/channel.hpp"
 #include "geometry/contact.hpp"
 #include "ihi/error.hpp"
 #include "ihi/units.hpp"
@@ -442,14 +443,8 @@ run_state drive_run(const scenario& s, const std::shared_ptr<const model>& m,
     const auto& ic = m->def().initial_channel;
     auto in_old_channel = [&](const vec2& p) {
         for (const auto* rings : {&ic.existing, &ic.brash})
-            for (const ring& poly : *rings) {
-                bool in = false;
-                for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-                    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
-                        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
-                        in = !in;
-                if (in) return true;
-            }
+            for (const ring& poly : *rings)
+                if (geometry::ring_contains(poly, p)) return true;
         return false;
     };
     for (double c[6]; candidates.read(c, 6);) {

@@ -6,12 +6,13 @@
 
 #include <fmt/format.h>
 
-#include "io/names.hpp"
-#include "io/toml_reader.hpp"
+#include "geometry/channel.hpp"
 #include "ihi/error.hpp"
 #include "ihi/options.hpp"
 #include "ihi/scenario.hpp"
 #include "ihi/units.hpp"
+#include "io/names.hpp"
+#include "io/toml_reader.hpp"
 
 namespace fs = std::filesystem;
 
@@ -341,16 +342,14 @@ const toml::node* node_of(const toml::table& root, const std::string& key) {
 
 // Distance from p to the polygon `r` (0 inside).
 double distance_to_ring(const std::vector<vec2>& r, vec2 p) {
-    bool inside = false;
     double best = 1e300;
     for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
         const vec2 a = r[j], b = r[i];
-        if ((b.y > p.y) != (a.y > p.y) && p.x < (a.x - b.x) * (p.y - b.y) / (a.y - b.y) + b.x) inside = !inside;
         const double ex = b.x - a.x, ey = b.y - a.y, l2 = ex * ex + ey * ey;
         const double t = l2 > 0.0 ? std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / l2, 0.0, 1.0) : 0.0;
         best = std::min(best, std::hypot(a.x + t * ex - p.x, a.y + t * ey - p.y));
     }
-    return inside ? 0.0 : best;
+    return geometry::ring_contains(r, p) ? 0.0 : best;
 }
 
 // A region of ice that the prescribed track never brings the hull near (within one waterline

@@ -165,17 +165,6 @@ inline std::uint64_t model_fingerprint(const model& m) {
 // run, and sin/cos keep 1e-12 rad resolution there).
 inline constexpr double max_host_heading = 1e4;
 
-// Whether p lies inside the simple polygon r (crossing number; a point exactly on the boundary
-// may go either way).
-inline bool ring_contains(const ring& r, const vec2& p) noexcept {
-    bool in = false;
-    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-        const vec2 &a = r[i], &b = r[j];
-        if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
-    }
-    return in;
-}
-
 // Per-step scratch of the pipeline: rebuilt by every step and never part of the simulation
 // state (write()/read() leave it out; a copy of a simulation starts with an empty one).
 struct step_context {
@@ -197,6 +186,8 @@ struct step_context {
     step_context(const step_context&) {}
     step_context& operator=(const step_context&) { return *this; }
 };
+
+using geometry::ring_contains;
 
 }  // namespace sim_detail
 using namespace sim_detail;  // the implementation files only include this header
