@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -173,15 +174,17 @@ void timeseries_writer::row(const step_row& r) {
     const auto& kinds = layout_.kinds();
     for (std::size_t i = 0; i < values_.size(); ++i) {
         if (i > 0) line_ += ',';
+        // Formatted in place (no temporary strings on this per-step path); num() is "{:.9g}".
+        auto out = std::back_inserter(line_);
         switch (kinds[i]) {
             case column_kind::time:
-                line_ += fmt::format("{:.6f}", values_[i]);
+                fmt::format_to(out, "{:.6f}", values_[i]);
                 break;
             case column_kind::integer:
-                line_ += fmt::format("{}", static_cast<long long>(values_[i]));
+                fmt::format_to(out, "{}", static_cast<long long>(values_[i]));
                 break;
             case column_kind::real:
-                line_ += num(values_[i]);
+                fmt::format_to(out, "{:.9g}", values_[i]);
                 break;
         }
     }
