@@ -129,9 +129,6 @@ std::string status_cell(const std::string& row, std::size_t n_values) {
     return "";
 }
 
-// The status cell of a case file's row ("ok" or "error"), after its key cells.
-bool row_ok(const std::string& row, const ihi::sweep_case& c) { return row.compare(row_key(c).size(), 3, "ok,") == 0; }
-
 nlohmann::json inputs_json(const std::vector<ihi::sweep_input>& inputs) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& i : inputs) a.push_back({{"path", i.path}, {"fnv1a64", i.hash}});
@@ -183,42 +180,22 @@ int run_shard(const sweep_command& o) {
                         {"header", header},
                         {"inputs", inputs_json(inputs)}};
     std::error_code ec;
+    std::string changed;  // the inputs that differ from those the directory's cases ran with
     if (fs::exists(manifest)) {
         const nlohmann::json old = nlohmann::json::parse(read_text(manifest), nullptr, false);
         if (old.is_discarded() || old.value("header", "") != header || old.value("cases", 0u) != all.size() ||
             old.value("shard", 0u) != shard || old.value("shards", 0u) != shards)
             throw ihi::error(ihi::errc::invalid_input, fmt::format("{}: holds another sweep or shard (allowed: the same sweep file "
                                                                    "and --shard to resume, or a new directory)", dir.string()));
-        const std::string changed = changed_inputs(old.contains("inputs") ? old["inputs"] : nlohmann::json(), inputs);
-        // Only the cases that ran are stale after a change; failed cases run again anyway.
-        std::size_t ran_ok = 0;
-        for (const auto* c : mine) {
-            const fs::path f = cases / (c->name + ".csv");
-            if (fs::exists(f)) {
-                const std::string text = read_text(f);
-                ran_ok += text.size() > header.size() && row_ok(text.substr(header.size()), *c) ? 1 : 0;
-            }
-        }
-        if (!changed.empty() && !o.restart && ran_ok > 0)
-            throw ihi::error(
-                ihi::errc::invalid_input,
-                fmt::format("{}: the sweep's inputs changed since {} of its cases ran: {}; their rows would be "
-                            "stale (allowed: start over with `ihi sweep {} -o {} --restart`, which re-runs every case, "
-                            "or give a new -o directory, or restore the inputs)",
-                            dir.string(), ran_ok, changed, o.file, o.out));
+        changed = changed_inputs(old.contains("inputs") ? old["inputs"] : nlohmann::json(), inputs);
     }
     if (o.restart) {  // start over: the old cases and tables go, the manifest is rewritten below
         fs::remove_all(cases, ec);
         fs::remove(dir / "results.csv", ec);
         fs::remove(manifest, ec);
     }
-    fs::create_directories(cases, ec);
-    if (!fs::is_directory(cases))
-        throw ihi::error(ihi::errc::io_error, cases.string() + ": cannot create the directory");
-    write_atomically(manifest, m.dump(2) + "\n");  // with today's inputs
-    // Resume: a case whose file exists (written only when the case ended) and that ran is done;
-    // a case that failed runs again (the inputs are the same, so a failure from a since-fixed
-    // file shows up as a change above, not here).
+    // Resume (read only): a case whose file exists (written only when the case ended) and that ran
+    // is done; a case that failed runs again, also with new values from the sweep file.
     std::vector<std::string> rows(mine.size());
     std::vector<std::size_t> todo;
     std::size_t earlier = 0, rerun = 0;
@@ -231,27 +208,35 @@ int run_shard(const sweep_command& o) {
         const std::string text = read_text(f);
         if (text.compare(0, header.size(), header) != 0)
             throw ihi::error(ihi::errc::invalid_input, fmt::format("{}: is a case of another sweep (allowed: a new directory)", f.string()));
-        const bool same_values = text.compare(header.size(), row_key(*mine[k]).size(), row_key(*mine[k])) == 0;
-        const bool was_error = status_cell(text.substr(header.size()), mine[k]->values.size()) == "error";
-        if (!same_values && !was_error)
+        const std::string row = text.substr(header.size());
+        const bool same_values = row.compare(0, row_key(*mine[k]).size(), row_key(*mine[k])) == 0;
+        const bool ran = status_cell(row, mine[k]->values.size()) == "ok";
+        if (!same_values && ran)
             throw ihi::error(
                 ihi::errc::invalid_input,
                 fmt::format("{}: ran with other values of the sweep file (allowed: the values it ran with, "
                             "--restart to run every case again, or a new directory)",
                             f.string()));
-        if (!same_values) {  // a failed case given new values: it runs again
-            ++rerun;
-            todo.push_back(k);
-            continue;
-        }
-        rows[k] = text.substr(header.size());
-        if (row_ok(rows[k], *mine[k])) {
+        if (ran) {
+            rows[k] = row;
             ++earlier;
-        } else {
+        } else {  // failed (with these values or others): it runs again
             ++rerun;
             todo.push_back(k);
         }
     }
+    // Only the cases that ran are stale after a change of the inputs; failed cases run again anyway.
+    if (!changed.empty() && earlier > 0)
+        throw ihi::error(
+            ihi::errc::invalid_input,
+            fmt::format("{}: the sweep's inputs changed since {} of its cases ran: {}; their rows would be "
+                        "stale (allowed: start over with `ihi sweep {} -o {} --restart`, which re-runs every case, "
+                        "or give a new -o directory, or restore the inputs)",
+                        dir.string(), earlier, changed, o.file, o.out));
+    fs::create_directories(cases, ec);
+    if (!fs::is_directory(cases))
+        throw ihi::error(ihi::errc::io_error, cases.string() + ": cannot create the directory");
+    write_atomically(manifest, m.dump(2) + "\n");  // with today's inputs
     ihi::cli::case_progress progress("ihi sweep", todo.size(), !o.quiet);
     std::mutex failures_mutex;
     std::vector<std::pair<std::size_t, std::string>> failures;  // (case index, error)
