@@ -119,5 +119,7 @@ scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
 
 /// Checks consistency of a scenario built in code (duration, window, dt against speed).
 void validate_scenario(const scenario& s);
+/// The same with `m`, the model already made from s.model (make_model is not called again).
+void validate_scenario(const scenario& s, const model& m);
 
 }  // namespace ihi

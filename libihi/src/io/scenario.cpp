@@ -774,8 +774,9 @@ scenario read_scenario(const std::string& path, const std::vector<std::pair<std:
                         s.model.initial_channel.ice_edge.empty() ? "open water from t = 0 in [ice_field]"
                                                                  : "ice_field.ice_edge_m"));
     // The geometry first (regions, channels, edges: at their own keys), then the window.
+    std::shared_ptr<const model> made;
     try {
-        (void)make_model(s.model);
+        made = make_model(s.model);
     } catch (const error& e) {
         fail_model_error(path, root, e, sim_where, "simulation.dt");
     }
@@ -787,7 +788,7 @@ scenario read_scenario(const std::string& path, const std::vector<std::pair<std:
                                 "allowed: > {:g} s, or set output.steady_from",
                                 s.duration, s.output.steady_from, s.output.steady_from));
     try {
-        validate_scenario(s);
+        validate_scenario(s, *made);  // the model made once, above
     } catch (const error& e) {
         fail_model_error(path, root, e, sim_where, "simulation.dt");
     }
@@ -844,7 +845,9 @@ model_options read_options_text(const std::string& text, const std::string& sour
     return o;
 }
 
-void validate_scenario(const scenario& s) {
+namespace {
+// The checks of validate_scenario() that need no model.
+void check_run_inputs(const scenario& s) {
     if (is_host_only(s))
         throw error(errc::invalid_input, fmt::format("{}: no [manoeuvre]: this scenario defines a model for host-driven use only (C ABI, FMU); "
                                                      "add a [manoeuvre] table to run it", s.path.empty() ? "scenario" : s.path));
@@ -860,7 +863,11 @@ void validate_scenario(const scenario& s) {
         throw error(errc::invalid_input,
                     fmt::format("scenario: output.width_spacing = {} (allowed: >= 0 m, finite; 0 = one segment)",
                                 s.output.width_spacing));
-    auto m = make_model(s.model);
+}
+
+// The checks of validate_scenario() against the scenario's model.
+void check_run_model(const scenario& s, const model& made) {
+    const model* m = &made;
     if (s.duration / m->dt() > 2e9) throw error(errc::invalid_input, "scenario: more than 2e9 steps");
     if (s.free) return;  // a free ship's speed is checked every step (simulation: kinematics)
     // The hull must not jump more than one segment length per step (docs/model.md §2.2 asks for
@@ -880,6 +887,17 @@ void validate_scenario(const scenario& s) {
         throw error(errc::invalid_input,
                     fmt::format("dt = {:g} s moves the hull {:.3g} m per step, more than one segment ({:.3g} m; allowed: dt <= {:.3g} s, "
                                 "0.25 segment per step recommended)", m->dt(), jump, m->mean_segment_length(), m->mean_segment_length() / vmax));
+}
+}  // namespace
+
+void validate_scenario(const scenario& s) {
+    check_run_inputs(s);
+    check_run_model(s, *make_model(s.model));
+}
+
+void validate_scenario(const scenario& s, const model& m) {
+    check_run_inputs(s);
+    check_run_model(s, m);
 }
 
 }  // namespace ihi
